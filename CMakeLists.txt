@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(hpsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HPSIM_BUILD_TESTS "Build the test suite" ON)
+option(HPSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(SUNDIALS REQUIRED CONFIG COMPONENTS ida kinsol nvecserial sunmatrixsparse
+             sunmatrixdense sunlinsolklu sunlinsoldense)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 CONFIG QUIET)
+
+set(HPSIM_WARNINGS -Wall -Wextra)
+
+# The library: framework, solvers and the built-in components. Shared, so that
+# components register themselves when it loads (and so plugins share its registry).
+file(GLOB HPSIM_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cpp)
+file(GLOB HPSIM_SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
+file(GLOB_RECURSE HPSIM_COMPONENT_SOURCES CONFIGURE_DEPENDS components/*.cpp)
+add_library(hpsim_core SHARED ${HPSIM_FRAMEWORK_SOURCES} ${HPSIM_SOLVER_SOURCES}
+                              ${HPSIM_COMPONENT_SOURCES})
+set_target_properties(hpsim_core PROPERTIES OUTPUT_NAME hpsim
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+target_include_directories(hpsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
+target_compile_options(hpsim_core PRIVATE ${HPSIM_WARNINGS})
+target_link_libraries(hpsim_core
+  PUBLIC fmt::fmt Eigen3::Eigen
+  PRIVATE yaml-cpp SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
+          SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense SUNDIALS::sunlinsolklu
+          SUNDIALS::sunlinsoldense)
+
+add_executable(hpsim_cli cli/main.cpp)
+set_target_properties(hpsim_cli PROPERTIES OUTPUT_NAME hpsim
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_options(hpsim_cli PRIVATE ${HPSIM_WARNINGS})
+target_link_libraries(hpsim_cli PRIVATE hpsim_core)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(hpsim_cli PRIVATE CLI11::CLI11)
+endif()
+
+if(HPSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(HPSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

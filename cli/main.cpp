@@ -1,0 +1,163 @@
+// hpsim command line: run, check, list, describe.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "framework/describe.hpp"
+#include "framework/netlist.hpp"
+#include "framework/recorder.hpp"
+#include "framework/system.hpp"
+#include "framework/units.hpp"
+#include "solvers/simulator.hpp"
+
+namespace {
+
+using hpsim::LoadOptions;
+
+// Parses repeated "--set name=value" arguments.
+std::vector<std::pair<std::string, std::string>> parse_overrides(
+    const std::vector<std::string>& settings) {
+  std::vector<std::pair<std::string, std::string>> overrides;
+  for (const std::string& setting : settings) {
+    const std::size_t equals = setting.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == setting.size()) {
+      throw CLI::ValidationError("--set", fmt::format("'{}' is not of the form name=value", setting));
+    }
+    overrides.emplace_back(setting.substr(0, equals), setting.substr(equals + 1));
+  }
+  return overrides;
+}
+
+LoadOptions make_options(const std::vector<std::string>& settings, const std::string& t_end) {
+  LoadOptions options;
+  options.overrides = parse_overrides(settings);
+  if (!t_end.empty()) {
+    try {
+      options.t_end = hpsim::parse_value_as(t_end, "s");
+    } catch (const hpsim::UnitError& error) {
+      throw CLI::ValidationError("--t-end", error.what());
+    }
+  }
+  return options;
+}
+
+int command_run(const std::string& model_path, std::string output_path,
+                const LoadOptions& options, bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  const hpsim::Model model = hpsim::load_model(model_path, options);
+  hpsim::System system(model);
+  if (output_path.empty()) output_path = model.name + ".csv";
+  hpsim::CsvRecorder recorder(output_path, model.outputs);
+  const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, recorder);
+  recorder.commit();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet) {
+    std::cout << fmt::format(
+        "{}: t = {:g} .. {:g} s, {} rows x {} outputs -> {} (units: {})\n"
+        "  {} unknowns, {} nonzeros ({}), {} steps, {} residuals, {} Jacobians, {} events, "
+        "{} sample hits, {:.3f} s wall\n",
+        model.name, model.settings.t_start, model.settings.t_end, recorder.rows(),
+        model.outputs.size(), output_path, hpsim::CsvRecorder::units_path(output_path),
+        stats.unknowns, stats.nonzeros, stats.linear_solver, stats.steps,
+        stats.residual_evaluations, stats.jacobian_evaluations, stats.zero_crossing_events,
+        stats.sample_hits, seconds);
+  }
+  return 0;
+}
+
+int command_check(const std::string& model_path, const LoadOptions& options) {
+  const hpsim::Model model = hpsim::load_model(model_path, options);
+  const hpsim::System system(model);
+  int differential = 0;
+  for (double flag : system.differential()) differential += flag > 0.5 ? 1 : 0;
+  std::cout << fmt::format(
+      "{}: ok\n  components: {}\n  nets: {}\n  unknowns: {} ({} differential, {} algebraic)\n"
+      "  Jacobian nonzeros: {}\n  zero crossings: {}\n  sample groups: {}\n  outputs: {}\n",
+      model.name, model.components.size(), system.num_nets(), system.size(), differential,
+      system.size() - differential, system.nonzeros(), system.num_zero_crossings(),
+      system.sample_groups().size(), model.outputs.size());
+  return 0;
+}
+
+int command_list() {
+  for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
+    const std::string& description = type->description;
+    std::cout << fmt::format("{:<34} {}\n", type->name, description.substr(0, description.find('\n')));
+  }
+  return 0;
+}
+
+int command_describe(const std::string& type_name, bool all, bool markdown) {
+  if (all) {
+    if (markdown) {
+      std::cout << hpsim::component_reference_markdown();
+    } else {
+      for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
+        std::cout << hpsim::describe_text(*type) << "\n";
+      }
+    }
+    return 0;
+  }
+  const hpsim::ComponentType* type = hpsim::Registry::instance().find(type_name);
+  if (type == nullptr) {
+    std::cerr << fmt::format("hpsim: error: unknown component type '{}' (see `hpsim list`)\n",
+                             type_name);
+    return 1;
+  }
+  std::cout << (markdown ? hpsim::describe_markdown(*type) : hpsim::describe_text(*type));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hpsim: 1-D multiphysics models as YAML netlists, solved as one DAE with IDA"};
+  app.require_subcommand(1);
+
+  std::string model_path, output_path, t_end, type_name;
+  std::vector<std::string> settings;
+  bool quiet = false, all = false, markdown = false;
+
+  CLI::App* run = app.add_subcommand("run", "simulate a netlist and write its outputs to CSV");
+  run->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
+  run->add_option("-o,--output", output_path, "CSV file (default: <model name>.csv)");
+  run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
+  run->add_flag("-q,--quiet", quiet, "print nothing on success");
+
+  CLI::App* check = app.add_subcommand("check", "load and validate a netlist, print its size");
+  check->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
+  check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+
+  app.add_subcommand("list", "list the component types");
+
+  CLI::App* describe = app.add_subcommand("describe", "ports, parameters and equations of a type");
+  describe->add_option("type", type_name, "component type, e.g. hydraulic.volume");
+  describe->add_flag("--all", all, "every type");
+  describe->add_flag("--markdown", markdown, "Markdown, as in docs/components.md");
+
+  try {
+    app.parse(argc, argv);
+    if (describe->parsed() && !all && type_name.empty()) {
+      throw CLI::RequiredError("describe: give a TYPE or --all");
+    }
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  }
+
+  try {
+    if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet);
+    if (check->parsed()) return command_check(model_path, make_options(settings, ""));
+    if (describe->parsed()) return command_describe(type_name, all, markdown);
+    return command_list();
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  } catch (const std::exception& error) {
+    std::cerr << "hpsim: error: " << error.what() << "\n";
+    return 1;
+  }
+}

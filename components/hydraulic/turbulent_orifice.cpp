@@ -1,0 +1,51 @@
+#include <numbers>
+
+#include "components/hydraulic/turbulent_flow.hpp"
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// Sharp-edged orifice with a constant discharge coefficient and a laminar core.
+//   q = Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4),  dp = p_a - p_b,  A = pi d^2 / 4
+class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
+ public:
+  static constexpr const char* kDescription =
+      "Orifice with constant discharge coefficient, flow from a to b.\n"
+      "  q = Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4),  dp = p_a - p_b,  A = pi d^2/4\n"
+      "Turbulent (q ~ sqrt|dp|) for |dp| >> dp_t, linear for |dp| << dp_t: smooth at dp = 0.";
+
+  explicit TurbulentOrifice(Builder& b) {
+    const double diameter =
+        b.real("diameter", "m", std::nullopt, Bounds::positive(), "orifice diameter");
+    const double cq = b.real("cq", "1", 0.7, Bounds::open_closed(0.0, 1.0), "discharge coefficient");
+    cq_area_ = cq * std::numbers::pi / 4.0 * diameter * diameter;
+    density_ = b.fluid_real("density", "density", "kg/m^3", Bounds::positive(), "fluid density");
+    transition_pressure_ = b.real("transition_pressure", "Pa", 1e3, Bounds::positive(),
+                                  "pressure drop of the laminar-turbulent transition");
+    a_ = b.port("a", Domain::kHydraulic, "inlet (positive flow leaves a)");
+    b_ = b.port("b", Domain::kHydraulic, "outlet");
+    flow_ = b.observable("flow", "m^3/s", "flow from a to b");
+    pressure_drop_ = b.observable("dp", "Pa", "pressure drop p_a - p_b");
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    const S dp = x.across(a_) - x.across(b_);
+    const S q = regularized_turbulent_flow(dp, cq_area_, density_, transition_pressure_);
+    x.add_through(a_, q);
+    x.add_through(b_, -q);
+    x.observe(flow_, q);
+    x.observe(pressure_drop_, dp);
+  }
+
+ private:
+  double cq_area_ = 0.0;
+  double density_ = 0.0;
+  double transition_pressure_ = 0.0;
+  PortId a_, b_;
+  ObservableId flow_, pressure_drop_;
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::TurbulentOrifice, "hydraulic.turbulent_orifice")

@@ -1,0 +1,48 @@
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// A fixed volume of liquid with constant bulk modulus B.
+//   q = (V / B) dp/dt                 q: flow into the volume at port a
+//   m = rho0 V (1 + (p - p_atm) / B)  stored fluid mass (linearized density)
+class Volume final : public ComponentBase<Volume> {
+ public:
+  static constexpr const char* kDescription =
+      "Fixed volume of liquid with constant bulk modulus.\n"
+      "  q = (V / B) dp/dt                  q: flow into the volume at port a\n"
+      "  mass = rho0 V (1 + (p - p_atm)/B)  stored fluid mass, linearized density\n"
+      "All ports of a net share its pressure; connect any number of flows to a.";
+
+  explicit Volume(Builder& b)
+      : volume_(b.real("volume", "m^3", std::nullopt, Bounds::positive(), "liquid volume")),
+        bulk_modulus_(b.fluid_real("bulk_modulus", "bulk_modulus", "Pa", Bounds::positive(),
+                                   "bulk modulus of the liquid")),
+        density_(b.fluid_real("density", "density", "kg/m^3", Bounds::positive(),
+                              "density at atmospheric pressure")),
+        port_(b.port("a", Domain::kHydraulic, "fluid connection")),
+        mass_(b.observable("mass", "kg", "stored fluid mass")) {
+    const double p0 = b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(),
+                             "initial pressure (absolute)");
+    b.uses_across_derivative(port_);
+    b.across_start(port_, p0);
+    b.across_nominal(port_, std::max(p0, 1e5));
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    x.add_through(port_, (volume_ / bulk_modulus_) * x.across_derivative(port_));
+    x.observe(mass_, density_ * volume_ *
+                         (1.0 + (x.across(port_) - kAtmosphericPressure) / bulk_modulus_));
+  }
+
+ private:
+  double volume_;
+  double bulk_modulus_;
+  double density_;
+  PortId port_;
+  ObservableId mass_;
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::Volume, "hydraulic.volume")

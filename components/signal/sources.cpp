@@ -1,0 +1,75 @@
+#include <memory>
+
+#include "components/common/waveform.hpp"
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// Constant signal.  y = value
+class ConstantSignal final : public ComponentBase<ConstantSignal> {
+ public:
+  static constexpr const char* kDescription = "Constant signal.\n  y = value";
+
+  explicit ConstantSignal(Builder& b) {
+    value_ = b.real("value", "1", std::nullopt, Bounds::any(), "output value (SI)");
+    output_ = b.signal_output("y", "output");
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    x.set_output(output_, S(value_));
+  }
+
+ private:
+  double value_ = 0.0;
+  PortId output_;
+};
+
+// A signal that follows a waveform of time; the subclasses fix its kind.
+class WaveformSignal : public ComponentBase<WaveformSignal> {
+ public:
+  template <class S>
+  void residual(Equations<S>& x) const {
+    x.set_output(output_, S(waveform_->value(x.time())));
+  }
+  double next_time_event(double t) const override { return waveform_->next_discontinuity(t); }
+
+ protected:
+  WaveformSignal(Builder& b, Waveform::Kind kind)
+      : waveform_(std::make_unique<Waveform>(b, kind, "1", false)),
+        output_(b.signal_output("y", "output")) {}
+
+ private:
+  std::unique_ptr<Waveform> waveform_;
+  PortId output_;
+};
+
+class SineSignal final : public WaveformSignal {
+ public:
+  static constexpr const char* kDescription =
+      "Sine signal.\n  y = offset + amplitude sin(2 pi frequency t + phase)";
+  explicit SineSignal(Builder& b) : WaveformSignal(b, Waveform::Kind::kSine) {}
+};
+
+class StepSignal final : public WaveformSignal {
+ public:
+  static constexpr const char* kDescription =
+      "Step signal; the solver restarts at the step.\n"
+      "  y = initial for t < time, initial + height after";
+  explicit StepSignal(Builder& b) : WaveformSignal(b, Waveform::Kind::kStep) {}
+};
+
+class TableSignal final : public WaveformSignal {
+ public:
+  static constexpr const char* kDescription =
+      "Piecewise-linear signal through (times, values), held constant outside them.\n"
+      "  the solver restarts at each breakpoint";
+  explicit TableSignal(Builder& b) : WaveformSignal(b, Waveform::Kind::kTable) {}
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::ConstantSignal, "signal.constant")
+HPSIM_REGISTER_COMPONENT(hpsim::SineSignal, "signal.sine")
+HPSIM_REGISTER_COMPONENT(hpsim::StepSignal, "signal.step")
+HPSIM_REGISTER_COMPONENT(hpsim::TableSignal, "signal.table")

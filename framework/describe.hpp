@@ -1,0 +1,19 @@
+// Human-readable descriptions of component types: `hpsim describe` and the component
+// reference in docs/components.md are both made here, so they cannot drift apart.
+#pragma once
+
+#include <string>
+
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// The declaration of `type` with default parameters (required ones as placeholders).
+Declaration declaration_of(const ComponentType& type);
+
+std::string describe_text(const ComponentType& type);
+std::string describe_markdown(const ComponentType& type);
+// The whole component reference: every registered type.
+std::string component_reference_markdown();
+
+}  // namespace hpsim

@@ -1,0 +1,60 @@
+// Arithmetic on quantities with units, for parameter values in netlists.
+//
+//   "2*$area"  "0.5 * $d^2"  "sqrt(4*$A/pi)"  "6000 N*s/m"  "($p0 + 2 bar) / 2"
+//
+// A number followed by a unit symbol binds tighter than * and /, so "2 m / 4 s" is
+// 0.5 m/s and "6000 N*s/m" reads as written. `$name` looks a parameter up through
+// the resolver. Bare identifiers are functions (sqrt, abs, exp, log, sin, cos, tan,
+// atan, tanh, min, max, pow), constants (pi, g_n), or unit symbols ("1/s").
+// Addition and subtraction need equal dimensions; ^ needs a dimensionless, integer
+// exponent unless its base is dimensionless.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "framework/units.hpp"
+
+namespace hpsim {
+
+// Returns the value of `$name`, or std::nullopt if no such parameter exists.
+using ParameterResolver = std::function<std::optional<Quantity>(std::string_view name)>;
+
+// Thrown on a syntax error, an unknown name, or a dimension error in an expression.
+// `column` is the 0-based offset in the expression text.
+class ExpressionError : public std::runtime_error {
+ public:
+  ExpressionError(const std::string& message, std::size_t column)
+      : std::runtime_error(message), column_(column) {}
+  std::size_t column() const { return column_; }
+
+ private:
+  std::size_t column_;
+};
+
+// Evaluates `text` to SI. An empty resolver knows no parameters. Grammar, loosest
+// binding first: + - (binary), * /, unary + -, ^ (right-associative, so -2^2 is -4
+// and 2^-1 is 0.5), then operands: numbers ("1e-3", ".5"), a number with its unit
+// ("50 cm^3", "12 L/min" is (12 L)/min), $name (name: [A-Za-z_][A-Za-z0-9_.]*),
+// f(args), constants, unit symbols, ( ... ). Nesting deeper than 200 levels, and any
+// non-finite intermediate value ("expression evaluates to a non-finite value"), are
+// errors. Throws only ExpressionError, or whatever `resolve` itself throws.
+Quantity evaluate_expression(std::string_view text, const ParameterResolver& resolve);
+
+// The value of an expression and whether it was built from plain numbers only: no
+// unit symbol, no $reference and no dimensioned constant (g_n). A caller may then
+// read a bare "5" or "2*3" in its own declared unit.
+struct EvaluatedExpression {
+  Quantity quantity;
+  bool plain_number = true;
+};
+EvaluatedExpression evaluate_expression_detailed(std::string_view text,
+                                                 const ParameterResolver& resolve);
+
+// True if `text` refers to any `$name` (used to decide evaluation order and to show
+// expressions in diagnostics).
+bool expression_has_references(std::string_view text);
+
+}  // namespace hpsim

@@ -1,0 +1,88 @@
+// A loaded netlist: component instances, nets, outputs and simulation settings.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "framework/component.hpp"
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+struct SourceLocation {
+  std::string file;
+  int line = 0;    // 1-based; 0: unknown
+  int column = 0;  // 1-based
+  std::string to_string() const;  // "file:line:column"
+};
+
+// A user-facing error in a model: bad netlist, bad parameter, bad connection.
+// what() is the whole message, starting with the location.
+class ModelError : public std::runtime_error {
+ public:
+  ModelError(const SourceLocation& where, const std::string& message);
+  const SourceLocation& where() const { return where_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  SourceLocation where_;
+  std::string message_;
+};
+
+struct ComponentInstance {
+  std::string name;  // qualified: "front_left.damper"
+  const ComponentType* type = nullptr;
+  std::unique_ptr<Component> component;
+  SourceLocation location;
+};
+
+struct PortRef {
+  int component = -1;
+  int port = -1;
+};
+
+struct Net {
+  std::vector<PortRef> ports;
+  SourceLocation location;
+};
+
+enum class OutputSource { kAcross, kObservable, kVariable };
+
+struct Output {
+  std::string name;
+  std::string unit;
+  int component = -1;
+  OutputSource source = OutputSource::kObservable;
+  int index = -1;  // port, observable or variable index
+  SourceLocation location;
+};
+
+struct SimulationSettings {
+  double t_start = 0.0;
+  double t_end = 1.0;
+  double output_interval = 0.0;  // 0: (t_end - t_start) / 500
+  double rtol = 1e-6;
+  double atol = 1e-6;  // relative to each variable's nominal magnitude
+  double max_step = 0.0;      // 0: no limit
+  double initial_step = 0.0;  // 0: chosen by IDA
+  long long max_steps = 100000;  // per output interval
+  std::string linear_solver = "auto";  // auto | klu | dense
+};
+
+struct Model {
+  std::string name;
+  std::string file;
+  Fluid fluid;
+  std::vector<ComponentInstance> components;
+  std::vector<Net> nets;  // declared connections; unconnected ports get their own net
+  std::vector<Output> outputs;
+  SimulationSettings settings;
+
+  int find_component(const std::string& name) const;
+  // "body.p" for diagnostics.
+  std::string port_name(const PortRef& ref) const;
+};
+
+}  // namespace hpsim

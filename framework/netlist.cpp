@@ -1,0 +1,700 @@
+#include "framework/netlist.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "framework/expression.hpp"
+#include "framework/units.hpp"
+
+namespace hpsim {
+
+std::string SourceLocation::to_string() const {
+  if (line <= 0) return file;
+  return fmt::format("{}:{}:{}", file, line, column);
+}
+
+ModelError::ModelError(const SourceLocation& where, const std::string& message)
+    : std::runtime_error(where.to_string() + ": " + message), where_(where), message_(message) {}
+
+int Model::find_component(const std::string& name) const {
+  for (std::size_t i = 0; i < components.size(); ++i) {
+    if (components[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string Model::port_name(const PortRef& ref) const {
+  const ComponentInstance& instance = components.at(ref.component);
+  return instance.name + "." + instance.component->declaration().ports.at(ref.port).name;
+}
+
+namespace {
+
+const std::set<std::string> kTopLevelKeys = {"model",  "description", "parameters",
+                                             "fluid",  "components",  "connections",
+                                             "outputs", "simulation"};
+
+SourceLocation location_of(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return SourceLocation{file, 0, 0};
+  return SourceLocation{file, mark.line + 1, mark.column + 1};
+}
+
+// The location of the character `offset` into a scalar that starts at `where`.
+SourceLocation at_offset(SourceLocation where, std::size_t offset) {
+  if (where.line > 0) where.column += static_cast<int>(offset);
+  return where;
+}
+
+bool is_identifier(const std::string& name) {
+  static const std::regex pattern("[A-Za-z_][A-Za-z0-9_]*");
+  return std::regex_match(name, pattern);
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string joined;
+  for (const auto& item : items) joined += (joined.empty() ? "" : ", ") + item;
+  return joined.empty() ? "(none)" : joined;
+}
+
+bool is_plain_number(const std::string& text) {
+  static const std::regex pattern(R"(\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*)");
+  return std::regex_match(text, pattern);
+}
+
+// Text and location of a value, from the netlist or from --set.
+struct ValueSource {
+  std::string text;
+  SourceLocation where;
+  YAML::Node node;  // null for --set values
+};
+
+class Loader;
+
+class ModelParameters {
+ public:
+  struct Entry {
+    ValueSource source;
+    std::optional<Quantity> value;
+    bool evaluating = false;
+  };
+
+  explicit ModelParameters(Loader& loader) : loader_(loader) {}
+  void add(const std::string& name, ValueSource source) {
+    entries_[name] = Entry{std::move(source), std::nullopt, false};
+  }
+  bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+  Entry& entry(const std::string& name) { return entries_.at(name); }
+  std::optional<Quantity> get(std::string_view name);
+
+ private:
+  Loader& loader_;
+  std::map<std::string, Entry, std::less<>> entries_;
+};
+
+class Loader {
+ public:
+  Loader(std::string file, const LoadOptions& options)
+      : file_(std::move(file)), options_(options), parameters_(*this) {}
+
+  Model load(const YAML::Node& root);
+  Quantity evaluate(const ValueSource& source, const std::string& context);
+  SourceLocation where(const YAML::Node& node) const { return location_of(file_, node); }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    throw ModelError(where(node), message);
+  }
+
+ private:
+  friend class NetlistParameterReader;
+
+  void check_map_keys(const YAML::Node& map, const std::string& what);
+  void load_parameters(const YAML::Node& node);
+  void apply_parameter_overrides();
+  void load_fluid(const YAML::Node& node, Model& model);
+  void load_components(const YAML::Node& node, Model& model);
+  void load_connections(const YAML::Node& node, Model& model);
+  void check_signal_inputs(const Model& model);
+  void load_outputs(const YAML::Node& node, Model& model);
+  void load_simulation(const YAML::Node& node, Model& model);
+  PortRef resolve_port(const YAML::Node& node, const Model& model);
+  double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
+
+  std::string file_;
+  const LoadOptions& options_;
+  ModelParameters parameters_;
+  std::map<std::string, ValueSource> component_overrides_;  // "body.mass" -> text
+};
+
+std::optional<Quantity> ModelParameters::get(std::string_view name) {
+  auto found = entries_.find(name);
+  if (found == entries_.end()) return std::nullopt;
+  Entry& entry = found->second;
+  if (entry.value) return entry.value;
+  if (entry.evaluating) {
+    throw ModelError(entry.source.where,
+                     fmt::format("parameter '{}' depends on itself", found->first));
+  }
+  entry.evaluating = true;
+  entry.value = loader_.evaluate(entry.source, fmt::format("parameter '{}'", found->first));
+  entry.evaluating = false;
+  return entry.value;
+}
+
+Quantity Loader::evaluate(const ValueSource& source, const std::string& context) {
+  try {
+    return evaluate_expression(source.text,
+                               [this](std::string_view name) { return parameters_.get(name); });
+  } catch (const ExpressionError& error) {
+    throw ModelError(at_offset(source.where, error.column()),
+                     fmt::format("{}: {} in '{}'", context, error.what(), source.text));
+  } catch (const UnitError& error) {
+    throw ModelError(at_offset(source.where, error.column()),
+                     fmt::format("{}: {} in '{}'", context, error.what(), source.text));
+  }
+}
+
+// Reads a component's parameters from its netlist entry (and --set overrides).
+class NetlistParameterReader final : public ParameterReader {
+ public:
+  NetlistParameterReader(Loader& loader, const Model& model, std::string component,
+                         std::string type, const YAML::Node& entry)
+      : loader_(loader), model_(model), component_(std::move(component)),
+        type_(std::move(type)), entry_(entry) {}
+
+  std::optional<ParameterValue> read(const ParameterSpec& spec) override {
+    std::optional<ValueSource> source = find(spec.name);
+    if (!source) return std::nullopt;
+    const std::string context = fmt::format("component '{}' ({}): parameter '{}'", component_,
+                                            type_, spec.name);
+    ParameterValue value;
+    switch (spec.kind) {
+      case ParameterKind::kReal:
+        value.real = real_value(*source, spec, context);
+        break;
+      case ParameterKind::kInteger: {
+        const Quantity q = loader_.evaluate(*source, context);
+        if (!q.dimension.dimensionless() || q.value != std::floor(q.value) ||
+            std::fabs(q.value) > 9.0e15) {
+          throw ModelError(source->where,
+                           fmt::format("{}: expected an integer, got '{}'", context, source->text));
+        }
+        value.integer = static_cast<long long>(q.value);
+        break;
+      }
+      case ParameterKind::kBoolean:
+        if (source->text == "true" || source->text == "yes" || source->text == "on") {
+          value.boolean = true;
+        } else if (source->text == "false" || source->text == "no" || source->text == "off") {
+          value.boolean = false;
+        } else {
+          throw ModelError(source->where, fmt::format("{}: expected true or false, got '{}'",
+                                                      context, source->text));
+        }
+        break;
+      case ParameterKind::kChoice:
+      case ParameterKind::kText:
+        value.text = source->text;
+        break;
+      case ParameterKind::kRealList:
+        value.list = list_value(*source, spec, context);
+        break;
+    }
+    return value;
+  }
+
+  const Fluid& fluid() const override { return model_.fluid; }
+
+  [[noreturn]] void fail(const std::string& parameter, const std::string& message) override {
+    SourceLocation where = loader_.where(entry_);
+    if (!parameter.empty()) {
+      if (std::optional<ValueSource> source = find(parameter)) where = source->where;
+      throw ModelError(where, fmt::format("component '{}' ({}): parameter '{}': {}", component_,
+                                          type_, parameter, message));
+    }
+    throw ModelError(where, fmt::format("component '{}' ({}): {}", component_, type_, message));
+  }
+
+ private:
+  std::optional<ValueSource> find(const std::string& name) const {
+    auto override_entry = loader_.component_overrides_.find(component_ + "." + name);
+    if (override_entry != loader_.component_overrides_.end()) return override_entry->second;
+    const YAML::Node node = entry_[name];
+    if (!node) return std::nullopt;
+    if (node.IsScalar()) return ValueSource{node.Scalar(), loader_.where(node), node};
+    return ValueSource{"", loader_.where(node), node};
+  }
+
+  double real_value(const ValueSource& source, const ParameterSpec& spec,
+                    const std::string& context) {
+    if (source.node && !source.node.IsScalar()) {
+      throw ModelError(source.where, fmt::format("{}: expected a value in {}", context,
+                                                 spec.unit.empty() ? "1" : spec.unit));
+    }
+    const Quantity q = loader_.evaluate(source, context);
+    const Quantity expected = parse_unit(spec.unit);
+    if (q.dimension != expected.dimension) {
+      const bool bare_number_as_si = q.dimension.dimensionless() && is_plain_number(source.text);
+      if (!bare_number_as_si) {
+        throw ModelError(source.where,
+                         fmt::format("{}: '{}' has dimension {} but {} ({}) was expected", context,
+                                     source.text, q.dimension.to_string(),
+                                     spec.unit.empty() ? "1" : spec.unit,
+                                     expected.dimension.to_string()));
+      }
+    }
+    return q.value;
+  }
+
+  std::vector<double> list_value(const ValueSource& source, const ParameterSpec& spec,
+                                 const std::string& context) {
+    if (!source.node || !source.node.IsSequence()) {
+      throw ModelError(source.where,
+                       fmt::format("{}: expected a list of values in {}, e.g. [1, 2, 3]", context,
+                                   spec.unit.empty() ? "1" : spec.unit));
+    }
+    std::vector<double> values;
+    for (const YAML::Node& element : source.node) {
+      if (!element.IsScalar()) {
+        throw ModelError(loader_.where(element), fmt::format("{}: list elements must be values",
+                                                             context));
+      }
+      values.push_back(
+          real_value(ValueSource{element.Scalar(), loader_.where(element), element}, spec, context));
+    }
+    return values;
+  }
+
+  Loader& loader_;
+  const Model& model_;
+  std::string component_;
+  std::string type_;
+  YAML::Node entry_;
+};
+
+void Loader::check_map_keys(const YAML::Node& map, const std::string& what) {
+  std::map<std::string, SourceLocation> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) fail(it->first, fmt::format("{}: keys must be names", what));
+    const std::string key = it->first.Scalar();
+    auto [previous, inserted] = seen.emplace(key, where(it->first));
+    if (!inserted) {
+      fail(it->first, fmt::format("{}: duplicate name '{}' (first defined at {})", what, key,
+                                  previous->second.to_string()));
+    }
+  }
+}
+
+Model Loader::load(const YAML::Node& root) {
+  if (!root.IsMap()) fail(root, "a netlist must be a YAML map with 'components:' and 'connections:'");
+  check_map_keys(root, "netlist");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (kTopLevelKeys.count(key) == 0) {
+      fail(it->first,
+           fmt::format("unknown top-level key '{}' (expected one of: model, description, "
+                       "parameters, fluid, components, connections, outputs, simulation)",
+                       key));
+    }
+  }
+  Model model;
+  model.file = file_;
+  model.name = root["model"] ? root["model"].as<std::string>()
+                             : std::filesystem::path(file_).stem().string();
+  load_parameters(root["parameters"]);
+  load_fluid(root["fluid"], model);
+  if (!root["components"]) fail(root, "the netlist has no 'components:' section");
+  load_components(root["components"], model);
+  load_connections(root["connections"], model);
+  check_signal_inputs(model);
+  load_outputs(root["outputs"], model);
+  load_simulation(root["simulation"], model);
+  return model;
+}
+
+void Loader::load_parameters(const YAML::Node& node) {
+  if (node) {
+    if (!node.IsMap()) fail(node, "'parameters:' must be a map of name: value");
+    check_map_keys(node, "parameters");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      if (!is_identifier(name)) fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
+      if (!it->second.IsScalar()) fail(it->second, fmt::format("parameter '{}' must be a value", name));
+      parameters_.add(name, ValueSource{it->second.Scalar(), where(it->second), it->second});
+    }
+  }
+  apply_parameter_overrides();
+}
+
+void Loader::apply_parameter_overrides() {
+  for (const auto& [name, text] : options_.overrides) {
+    const SourceLocation where{fmt::format("--set {}={}", name, text), 0, 0};
+    if (name.find('.') == std::string::npos) {
+      if (!parameters_.contains(name)) {
+        throw ModelError(where, fmt::format("the model has no parameter '{}'", name));
+      }
+      parameters_.entry(name).source = ValueSource{text, where, {}};
+    } else {
+      component_overrides_[name] = ValueSource{text, where, {}};
+    }
+  }
+}
+
+void Loader::load_fluid(const YAML::Node& node, Model& model) {
+  if (!node) return;
+  if (!node.IsMap()) fail(node, "'fluid:' must be a map, e.g. {density: 850 kg/m^3}");
+  check_map_keys(node, "fluid");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const Fluid::Key* known = nullptr;
+    std::vector<std::string> names;
+    for (const Fluid::Key& candidate : Fluid::keys()) {
+      names.emplace_back(candidate.name);
+      if (candidate.name == key) known = &candidate;
+    }
+    if (known == nullptr) {
+      fail(it->first, fmt::format("unknown fluid property '{}' (known: {})", key, join(names)));
+    }
+    const ValueSource source{it->second.Scalar(), where(it->second), it->second};
+    const std::string context = fmt::format("fluid '{}'", key);
+    const Quantity q = evaluate(source, context);
+    const Quantity expected = parse_unit(known->unit);
+    if (q.dimension != expected.dimension &&
+        !(q.dimension.dimensionless() && is_plain_number(source.text))) {
+      fail(it->second, fmt::format("{}: '{}' has dimension {} but {} was expected", context,
+                                   source.text, q.dimension.to_string(), known->unit));
+    }
+    if (!(q.value > 0.0)) fail(it->second, fmt::format("{}: must be > 0", context));
+    model.fluid.set(key, q.value);
+  }
+}
+
+void Loader::load_components(const YAML::Node& node, Model& model) {
+  if (!node.IsMap()) fail(node, "'components:' must be a map of name: {type: ..., parameters}");
+  check_map_keys(node, "components");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    if (!is_identifier(name)) {
+      fail(it->first, fmt::format("'{}' is not a valid component name (letters, digits, _)", name));
+    }
+    const YAML::Node entry = it->second;
+    if (!entry.IsMap()) fail(entry, fmt::format("component '{}' must be a map with a 'type:'", name));
+    check_map_keys(entry, fmt::format("component '{}'", name));
+    const YAML::Node type_node = entry["type"];
+    if (!type_node || !type_node.IsScalar()) {
+      fail(entry, fmt::format("component '{}' has no 'type:' (see `hpsim list`)", name));
+    }
+    const std::string type_name = type_node.Scalar();
+    const ComponentType* type = Registry::instance().find(type_name);
+    if (type == nullptr) {
+      fail(type_node, fmt::format("component '{}': unknown component type '{}' (see `hpsim list`)",
+                                  name, type_name));
+    }
+    NetlistParameterReader reader(*this, model, name, type_name, entry);
+    ComponentInstance instance{name, type, nullptr, where(it->first)};
+    try {
+      instance.component = construct_component(*type, reader);
+    } catch (const ModelError&) {
+      throw;
+    } catch (const std::exception& error) {
+      fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
+    }
+    const Declaration& declaration = instance.component->declaration();
+    std::vector<std::string> known;
+    for (const auto& spec : declaration.parameters) known.push_back(spec.name);
+    for (auto key = entry.begin(); key != entry.end(); ++key) {
+      const std::string parameter = key->first.Scalar();
+      if (parameter == "type") continue;
+      if (declaration.find_parameter(parameter) < 0) {
+        fail(key->first, fmt::format("component '{}' ({}): unknown parameter '{}' (parameters: {})",
+                                     name, type_name, parameter, join(known)));
+      }
+    }
+    model.components.push_back(std::move(instance));
+  }
+  for (const auto& [key, source] : component_overrides_) {
+    const std::string component = key.substr(0, key.find('.'));
+    const std::string parameter = key.substr(key.find('.') + 1);
+    const int index = model.find_component(component);
+    if (index < 0) throw ModelError(source.where, fmt::format("no component '{}'", component));
+    const Declaration& declaration = model.components[index].component->declaration();
+    if (declaration.find_parameter(parameter) < 0) {
+      throw ModelError(source.where, fmt::format("component '{}' ({}) has no parameter '{}'",
+                                                 component, model.components[index].type->name,
+                                                 parameter));
+    }
+  }
+}
+
+PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {
+  if (!node.IsScalar()) fail(node, "expected a port reference 'component.port'");
+  const std::string text = node.Scalar();
+  const std::size_t dot = text.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
+    fail(node, fmt::format("'{}' is not a port reference of the form 'component.port'", text));
+  }
+  const std::string component = text.substr(0, dot);
+  const std::string port = text.substr(dot + 1);
+  const int index = model.find_component(component);
+  if (index < 0) fail(node, fmt::format("unknown component '{}' in '{}'", component, text));
+  const Declaration& declaration = model.components[index].component->declaration();
+  const int port_index = declaration.find_port(port);
+  if (port_index < 0) {
+    std::vector<std::string> ports;
+    for (const auto& spec : declaration.ports) ports.push_back(spec.name);
+    fail(node, fmt::format("component '{}' ({}) has no port '{}' (ports: {})", component,
+                           model.components[index].type->name, port, join(ports)));
+  }
+  return PortRef{index, port_index};
+}
+
+void Loader::load_connections(const YAML::Node& node, Model& model) {
+  if (!node) return;
+  if (!node.IsSequence()) fail(node, "'connections:' must be a list of nets, e.g. - [a.p, b.p]");
+  std::map<std::pair<int, int>, SourceLocation> used;
+  for (const YAML::Node& net_node : node) {
+    if (!net_node.IsSequence() || net_node.size() < 2) {
+      fail(net_node, "a net must be a list of at least two ports, e.g. [orifice.b, volume.a]");
+    }
+    Net net;
+    net.location = where(net_node);
+    const PortSpec* first = nullptr;
+    std::string first_name;
+    const PortSpec* imposer = nullptr;
+    std::string imposer_name;
+    const PortSpec* driver = nullptr;
+    std::string driver_name;
+    for (const YAML::Node& port_node : net_node) {
+      const PortRef ref = resolve_port(port_node, model);
+      const std::string name = model.port_name(ref);
+      auto [previous, inserted] = used.emplace(std::make_pair(ref.component, ref.port),
+                                               where(port_node));
+      if (!inserted) {
+        fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
+                                    "connections in one net",
+                                    name, previous->second.to_string()));
+      }
+      const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
+      if (first == nullptr) {
+        first = &spec;
+        first_name = name;
+      } else if (first->domain != spec.domain) {
+        fail(port_node, fmt::format("domain mismatch: '{}' is {} but '{}' is {}", name,
+                                    domain_info(spec.domain).name, first_name,
+                                    domain_info(first->domain).name));
+      }
+      if (spec.imposes_across) {
+        if (imposer != nullptr) {
+          fail(port_node, fmt::format("two components impose the {} of one net: '{}' and '{}'",
+                                      domain_info(spec.domain).across_name, imposer_name, name));
+        }
+        imposer = &spec;
+        imposer_name = name;
+      }
+      if (spec.direction == PortDirection::kOutput) {
+        if (driver != nullptr) {
+          fail(port_node, fmt::format("signal net has two drivers: '{}' and '{}'", driver_name,
+                                      name));
+        }
+        driver = &spec;
+        driver_name = name;
+      }
+      net.ports.push_back(ref);
+    }
+    if (first->domain == Domain::kSignal && driver == nullptr) {
+      fail(net_node, fmt::format("signal net of '{}' has no driver (no output port)", first_name));
+    }
+    model.nets.push_back(std::move(net));
+  }
+}
+
+void Loader::check_signal_inputs(const Model& model) {
+  std::set<std::pair<int, int>> connected;
+  for (const Net& net : model.nets) {
+    for (const PortRef& ref : net.ports) connected.emplace(ref.component, ref.port);
+  }
+  for (std::size_t c = 0; c < model.components.size(); ++c) {
+    const auto& ports = model.components[c].component->declaration().ports;
+    for (std::size_t p = 0; p < ports.size(); ++p) {
+      if (ports[p].direction != PortDirection::kInput || ports[p].optional) continue;
+      if (connected.count({static_cast<int>(c), static_cast<int>(p)}) == 0) {
+        throw ModelError(model.components[c].location,
+                         fmt::format("signal input '{}.{}' has no driver: connect it to a signal "
+                                     "output",
+                                     model.components[c].name, ports[p].name));
+      }
+    }
+  }
+}
+
+void Loader::load_outputs(const YAML::Node& node, Model& model) {
+  std::vector<std::pair<std::string, YAML::Node>> requests;
+  if (!node) {
+    for (const ComponentInstance& instance : model.components) {
+      for (const auto& observable : instance.component->declaration().observables) {
+        const std::string path = instance.name + "." + observable.name;
+        model.outputs.push_back(Output{path, observable.unit,
+                                       model.find_component(instance.name),
+                                       OutputSource::kObservable,
+                                       instance.component->declaration().find_observable(
+                                           observable.name),
+                                       instance.location});
+      }
+    }
+    return;
+  }
+  if (node.IsMap()) {
+    check_map_keys(node, "outputs");
+    for (auto it = node.begin(); it != node.end(); ++it) requests.emplace_back(it->first.Scalar(), it->second);
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& element : node) {
+      if (!element.IsScalar()) fail(element, "an output must be 'component.name'");
+      requests.emplace_back(element.Scalar(), element);
+    }
+  } else {
+    fail(node, "'outputs:' must be a map {name: component.observable} or a list");
+  }
+  std::set<std::string> names;
+  for (const auto& [name, target] : requests) {
+    if (!target.IsScalar()) fail(target, fmt::format("output '{}' must name 'component.observable'", name));
+    if (!names.insert(name).second) fail(target, fmt::format("duplicate output name '{}'", name));
+    const std::string text = target.Scalar();
+    const std::size_t dot = text.find('.');
+    if (dot == std::string::npos) {
+      fail(target, fmt::format("output '{}': '{}' is not of the form 'component.name'", name, text));
+    }
+    const std::string component = text.substr(0, dot);
+    const std::string item = text.substr(dot + 1);
+    const int index = model.find_component(component);
+    if (index < 0) fail(target, fmt::format("output '{}': unknown component '{}'", name, component));
+    const Declaration& declaration = model.components[index].component->declaration();
+    Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
+    if (int o = declaration.find_observable(item); o >= 0) {
+      output.index = o;
+      output.unit = declaration.observables[o].unit;
+    } else if (int p = declaration.find_port(item); p >= 0) {
+      output.source = OutputSource::kAcross;
+      output.index = p;
+      const PortSpec& spec = declaration.ports[p];
+      output.unit = spec.domain == Domain::kSignal ? "1"
+                                                   : std::string(domain_info(spec.domain).across_unit);
+    } else if (int v = declaration.find_variable(item); v >= 0) {
+      output.source = OutputSource::kVariable;
+      output.index = v;
+      output.unit = declaration.variables[v].unit;
+    } else {
+      std::vector<std::string> available;
+      for (const auto& spec : declaration.observables) available.push_back(spec.name);
+      for (const auto& spec : declaration.ports) available.push_back(spec.name);
+      for (const auto& spec : declaration.variables) available.push_back(spec.name);
+      fail(target, fmt::format("output '{}': component '{}' ({}) has no observable, port or "
+                               "variable '{}' (available: {})",
+                               name, component, model.components[index].type->name, item,
+                               join(available)));
+    }
+    model.outputs.push_back(std::move(output));
+  }
+}
+
+double Loader::real_setting(const YAML::Node& node, const std::string& key,
+                            const std::string& unit) {
+  const YAML::Node value = node[key];
+  if (!value.IsScalar()) fail(value, fmt::format("simulation '{}' must be a value", key));
+  const ValueSource source{value.Scalar(), where(value), value};
+  const std::string context = fmt::format("simulation '{}'", key);
+  const Quantity q = evaluate(source, context);
+  const Quantity expected = parse_unit(unit);
+  if (q.dimension != expected.dimension &&
+      !(q.dimension.dimensionless() && is_plain_number(source.text))) {
+    fail(value, fmt::format("{}: '{}' has dimension {} but {} was expected", context, source.text,
+                            q.dimension.to_string(), unit));
+  }
+  return q.value;
+}
+
+void Loader::load_simulation(const YAML::Node& node, Model& model) {
+  SimulationSettings& settings = model.settings;
+  if (node) {
+    if (!node.IsMap()) fail(node, "'simulation:' must be a map, e.g. {t_end: 2 s}");
+    check_map_keys(node, "simulation");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (key == "t_start") {
+        settings.t_start = real_setting(node, key, "s");
+      } else if (key == "t_end") {
+        settings.t_end = real_setting(node, key, "s");
+      } else if (key == "output_interval") {
+        settings.output_interval = real_setting(node, key, "s");
+        if (!(settings.output_interval > 0)) fail(it->second, "output_interval must be > 0");
+      } else if (key == "rtol" || key == "atol") {
+        const double tolerance = real_setting(node, key, "1");
+        if (!(tolerance > 0 && tolerance < 1)) fail(it->second, fmt::format("{} must be in (0, 1)", key));
+        (key == "rtol" ? settings.rtol : settings.atol) = tolerance;
+      } else if (key == "max_step") {
+        settings.max_step = real_setting(node, key, "s");
+        if (!(settings.max_step > 0)) fail(it->second, "max_step must be > 0");
+      } else if (key == "initial_step") {
+        settings.initial_step = real_setting(node, key, "s");
+        if (!(settings.initial_step > 0)) fail(it->second, "initial_step must be > 0");
+      } else if (key == "max_steps") {
+        const double steps = real_setting(node, key, "1");
+        if (!(steps >= 1 && steps == std::floor(steps))) fail(it->second, "max_steps must be a positive integer");
+        settings.max_steps = static_cast<long long>(steps);
+      } else if (key == "linear_solver") {
+        settings.linear_solver = it->second.Scalar();
+        if (settings.linear_solver != "auto" && settings.linear_solver != "klu" &&
+            settings.linear_solver != "dense") {
+          fail(it->second, "linear_solver must be auto, klu or dense");
+        }
+      } else {
+        fail(it->first, fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
+                                    "output_interval, rtol, atol, max_step, initial_step, "
+                                    "max_steps, linear_solver)",
+                                    key));
+      }
+    }
+  }
+  if (options_.t_end) settings.t_end = *options_.t_end;
+  if (!(settings.t_end > settings.t_start)) {
+    throw ModelError(node ? where(node) : SourceLocation{file_, 0, 0},
+                     fmt::format("simulation t_end ({:g} s) must be after t_start ({:g} s)",
+                                 settings.t_end, settings.t_start));
+  }
+  if (settings.output_interval == 0.0) settings.output_interval = (settings.t_end - settings.t_start) / 500.0;
+}
+
+}  // namespace
+
+Model load_model_from_string(const std::string& text, const std::string& path,
+                             const LoadOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
+                     "malformed YAML: " + error.msg);
+  }
+  Loader loader(path, options);
+  try {
+    return loader.load(root);
+  } catch (const YAML::Exception& error) {
+    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
+                     "unexpected YAML structure: " + error.msg);
+  }
+}
+
+Model load_model(const std::string& path, const LoadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(SourceLocation{path, 0, 0}, "cannot open the netlist file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_model_from_string(text.str(), path, options);
+}
+
+}  // namespace hpsim

@@ -1,0 +1,349 @@
+#include "framework/system.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace hpsim {
+
+System::System(const Model& model) : model_(model) {
+  build_nets();
+  build_slots();
+  build_pattern();
+}
+
+void System::build_nets() {
+  const auto& components = model_.components;
+  port_nets_.resize(components.size());
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    port_nets_[c].assign(components[c].component->declaration().ports.size(), -1);
+  }
+  auto add_net = [&](const std::vector<PortRef>& ports) {
+    const int index = static_cast<int>(nets_.size());
+    NetInfo net;
+    net.ports = ports;
+    for (const PortRef& ref : ports) {
+      port_nets_[ref.component][ref.port] = index;
+      const PortSpec& spec = components[ref.component].component->declaration().ports[ref.port];
+      net.domain = spec.domain;
+      if (spec.direction == PortDirection::kOutput) net.driver = ref.component;
+    }
+    nets_.push_back(std::move(net));
+  };
+  for (const Net& net : model_.nets) add_net(net.ports);
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    const auto& ports = components[c].component->declaration().ports;
+    for (std::size_t p = 0; p < ports.size(); ++p) {
+      if (port_nets_[c][p] >= 0) continue;
+      if (ports[p].direction == PortDirection::kInput) continue;  // optional input, unconnected
+      add_net({PortRef{static_cast<int>(c), static_cast<int>(p)}});
+    }
+  }
+
+  for (std::size_t n = 0; n < nets_.size(); ++n) {
+    const NetInfo& net = nets_[n];
+    const DomainInfo& info = domain_info(net.domain);
+    std::optional<double> start;
+    std::string start_port;
+    double nominal = 0.0;
+    bool derivative_used = false;
+    bool imposed = false;
+    std::string port_list;
+    for (const PortRef& ref : net.ports) {
+      const PortSpec& spec = components[ref.component].component->declaration().ports[ref.port];
+      const std::string name = model_.port_name(ref);
+      port_list += (port_list.empty() ? "" : ", ") + name;
+      if (spec.start) {
+        if (start && std::fabs(*start - *spec.start) > 1e-12 * std::max(1.0, std::fabs(*start))) {
+          const SourceLocation where = n < model_.nets.size()
+                                           ? model_.nets[n].location
+                                           : components[ref.component].location;
+          throw ModelError(where, fmt::format("conflicting start {} on one net: {:g} {} from '{}' "
+                                              "and {:g} {} from '{}'",
+                                              info.across_name, *start, info.across_unit,
+                                              start_port, *spec.start, info.across_unit, name));
+        }
+        start = spec.start;
+        start_port = name;
+      }
+      nominal = std::max(nominal, spec.nominal);
+      derivative_used = derivative_used || spec.derivative_used;
+      imposed = imposed || spec.imposes_across;
+    }
+    start_y_.push_back(start.value_or(info.across_start));
+    nominal_.push_back(nominal > 0.0 ? nominal : info.across_nominal);
+    differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
+    variable_names_.push_back(fmt::format("{} at {}", info.across_name, port_list));
+    variable_owners_.emplace_back();
+  }
+}
+
+void System::build_slots() {
+  const auto& components = model_.components;
+  std::map<std::pair<double, double>, int> sample_group_index;
+  std::size_t max_vars = 0;
+  std::size_t max_rows = 0;
+  std::size_t max_observables = 0;
+  outputs_by_component_.resize(components.size());
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    const ComponentInstance& instance = components[c];
+    const Declaration& declaration = instance.component->declaration();
+    Slot slot;
+    slot.instance = &instance;
+    slot.port_net = port_nets_[c];
+    slot.layout.port_var.assign(declaration.ports.size(), -1);
+    slot.layout.port_row.assign(declaration.ports.size(), -1);
+    std::map<int, int> var_of_net;
+    std::map<int, int> row_of_net;
+    std::vector<int> row_nets;
+    for (std::size_t p = 0; p < declaration.ports.size(); ++p) {
+      const int net = slot.port_net[p];
+      if (net < 0) continue;
+      auto [var, new_var] = var_of_net.emplace(net, static_cast<int>(slot.global_var.size()));
+      if (new_var) slot.global_var.push_back(net);
+      slot.layout.port_var[p] = var->second;
+      if (declaration.ports[p].direction == PortDirection::kInput) continue;
+      auto [row, new_row] = row_of_net.emplace(net, static_cast<int>(row_nets.size()));
+      if (new_row) row_nets.push_back(net);
+      slot.layout.port_row[p] = row->second;
+    }
+    slot.layout.num_port_vars = static_cast<int>(slot.global_var.size());
+    slot.layout.num_port_rows = static_cast<int>(row_nets.size());
+    slot.layout.num_internal = static_cast<int>(declaration.variables.size());
+    slot.global_row = row_nets;
+    for (const VariableSpec& variable : declaration.variables) {
+      const int index = static_cast<int>(start_y_.size());
+      slot.global_var.push_back(index);
+      slot.global_row.push_back(index);
+      start_y_.push_back(variable.start);
+      nominal_.push_back(variable.nominal > 0.0 ? variable.nominal : 1.0);
+      differential_.push_back(variable.differential ? 1.0 : 0.0);
+      variable_names_.push_back(instance.name + "." + variable.name);
+      variable_owners_.push_back(instance.name);
+    }
+    slot.mode_offset = static_cast<int>(modes_.size());
+    for (const ModeSpec& mode : declaration.modes) modes_.push_back(mode.initial);
+    slot.zero_crossing_offset = num_zero_crossings_;
+    num_zero_crossings_ += static_cast<int>(declaration.zero_crossings.size());
+    if (declaration.sample.period > 0.0) {
+      const auto key = std::make_pair(declaration.sample.period, declaration.sample.offset);
+      auto [group, inserted] = sample_group_index.emplace(key, static_cast<int>(sample_groups_.size()));
+      if (inserted) sample_groups_.push_back(SampleGroup{key.first, key.second, {}});
+      sample_groups_[group->second].components.push_back(static_cast<int>(c));
+    }
+    max_vars = std::max(max_vars, slot.global_var.size());
+    max_rows = std::max(max_rows, slot.global_row.size());
+    max_observables = std::max(max_observables, declaration.observables.size());
+    slots_.push_back(std::move(slot));
+  }
+  for (std::size_t o = 0; o < model_.outputs.size(); ++o) {
+    const Output& output = model_.outputs[o];
+    if (output.source == OutputSource::kObservable) {
+      outputs_by_component_[output.component].push_back(static_cast<int>(o));
+    }
+  }
+  start_yp_.assign(start_y_.size(), 0.0);
+  local_y_.resize(max_vars);
+  local_yp_.resize(max_vars);
+  local_r_.resize(std::max(max_rows, max_vars));
+  local_observed_.resize(max_observables);
+  small_y_.resize(max_vars);
+  small_yp_.resize(max_vars);
+  small_r_.resize(max_rows);
+  large_y_.resize(max_vars);
+  large_yp_.resize(max_vars);
+  large_r_.resize(max_rows);
+}
+
+void System::build_pattern() {
+  const std::size_t n = start_y_.size();
+  std::vector<std::vector<std::int64_t>> rows_of_column(n);
+  for (const Slot& slot : slots_) {
+    for (int var : slot.global_var) {
+      for (int row : slot.global_row) rows_of_column[var].push_back(row);
+    }
+  }
+  column_starts_.assign(n + 1, 0);
+  for (std::size_t col = 0; col < n; ++col) {
+    auto& rows = rows_of_column[col];
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    column_starts_[col + 1] = column_starts_[col] + static_cast<std::int64_t>(rows.size());
+    row_indices_.insert(row_indices_.end(), rows.begin(), rows.end());
+  }
+  for (Slot& slot : slots_) {
+    const std::size_t num_rows = slot.global_row.size();
+    const std::size_t num_vars = slot.global_var.size();
+    slot.jacobian_position.resize(num_rows * num_vars);
+    for (std::size_t i = 0; i < num_rows; ++i) {
+      for (std::size_t j = 0; j < num_vars; ++j) {
+        const int col = slot.global_var[j];
+        const auto first = row_indices_.begin() + column_starts_[col];
+        const auto last = row_indices_.begin() + column_starts_[col + 1];
+        slot.jacobian_position[i * num_vars + j] =
+            std::lower_bound(first, last, slot.global_row[i]) - row_indices_.begin();
+      }
+    }
+  }
+}
+
+void System::gather(const Slot& slot, const double* y, const double* yp) {
+  for (std::size_t j = 0; j < slot.global_var.size(); ++j) {
+    local_y_[j] = y[slot.global_var[j]];
+    local_yp_[j] = yp[slot.global_var[j]];
+  }
+}
+
+LocalState System::local_state(const Slot& slot, double t) {
+  return LocalState(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
+                    modes_.data() + slot.mode_offset, nullptr);
+}
+
+bool System::residual(double t, const double* y, const double* yp, double* r) {
+  std::fill(r, r + start_y_.size(), 0.0);
+  bool finite = true;
+  for (const Slot& slot : slots_) {
+    gather(slot, y, yp);
+    const std::size_t num_rows = slot.global_row.size();
+    std::fill(local_r_.begin(), local_r_.begin() + static_cast<std::ptrdiff_t>(num_rows), 0.0);
+    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(),
+                                local_r_.data(), modes_.data() + slot.mode_offset, nullptr);
+    slot.instance->component->evaluate(equations);
+    for (std::size_t i = 0; i < num_rows; ++i) {
+      if (!std::isfinite(local_r_[i])) {
+        if (finite && !first_non_finite_) {
+          const int row = slot.global_row[i];
+          first_non_finite_ = NonFiniteResidual{
+              t, slot.instance->name,
+              row < num_nets() ? "balance of " + variable_names_[row]
+                               : "equation of " + variable_names_[row]};
+        }
+        finite = false;
+      }
+      r[slot.global_row[i]] += local_r_[i];
+    }
+  }
+  return finite;
+}
+
+template <class D>
+void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
+                            std::vector<D>& yps, std::vector<D>& rs, double* values) {
+  constexpr int kWidth = static_cast<int>(std::tuple_size_v<decltype(D::derivative)>);
+  const int num_vars = static_cast<int>(slot.global_var.size());
+  const int num_rows = static_cast<int>(slot.global_row.size());
+  for (int start = 0; start < num_vars; start += kWidth) {
+    const int width = std::min(kWidth, num_vars - start);
+    for (int j = 0; j < num_vars; ++j) {
+      ys[j] = D(local_y_[j]);
+      yps[j] = D(local_yp_[j]);
+    }
+    for (int k = 0; k < width; ++k) {
+      ys[start + k].derivative[k] = 1.0;
+      yps[start + k].derivative[k] = cj;
+    }
+    for (int i = 0; i < num_rows; ++i) rs[i] = D(0.0);
+    Equations<D> equations(slot.layout, t, ys.data(), yps.data(), rs.data(),
+                           modes_.data() + slot.mode_offset, nullptr);
+    slot.instance->component->evaluate(equations);
+    for (int i = 0; i < num_rows; ++i) {
+      const std::int64_t* positions = slot.jacobian_position.data() + i * num_vars + start;
+      for (int k = 0; k < width; ++k) values[positions[k]] += rs[i].derivative[k];
+    }
+  }
+}
+
+void System::jacobian(double t, const double* y, const double* yp, double cj, double* values) {
+  std::fill(values, values + row_indices_.size(), 0.0);
+  for (const Slot& slot : slots_) {
+    gather(slot, y, yp);
+    if (slot.global_var.size() <= 4) {
+      local_jacobian(slot, t, cj, small_y_, small_yp_, small_r_, values);
+    } else {
+      local_jacobian(slot, t, cj, large_y_, large_yp_, large_r_, values);
+    }
+  }
+}
+
+void System::zero_crossings(double t, const double* y, const double* yp, double* g) {
+  for (const Slot& slot : slots_) {
+    const auto count = slot.instance->component->declaration().zero_crossings.size();
+    if (count == 0) continue;
+    gather(slot, y, yp);
+    const LocalState state = local_state(slot, t);
+    slot.instance->component->zero_crossings(state, std::span<double>(g + slot.zero_crossing_offset, count));
+  }
+}
+
+void System::handle_zero_crossings(double t, const double* y, const double* yp, const int* found) {
+  for (const Slot& slot : slots_) {
+    const Declaration& declaration = slot.instance->component->declaration();
+    const auto count = declaration.zero_crossings.size();
+    if (count == 0) continue;
+    gather(slot, y, yp);
+    const LocalState state = local_state(slot, t);
+    Modes modes(std::span<double>(modes_.data() + slot.mode_offset, declaration.modes.size()));
+    for (std::size_t k = 0; k < count; ++k) {
+      const int direction = found[slot.zero_crossing_offset + static_cast<int>(k)];
+      if (direction != 0) {
+        slot.instance->component->on_zero_crossing(static_cast<int>(k), direction, state, modes);
+      }
+    }
+  }
+}
+
+std::string System::zero_crossing_name(int index) const {
+  for (const Slot& slot : slots_) {
+    const auto& names = slot.instance->component->declaration().zero_crossings;
+    if (index >= slot.zero_crossing_offset &&
+        index < slot.zero_crossing_offset + static_cast<int>(names.size())) {
+      return slot.instance->name + "." + names[index - slot.zero_crossing_offset];
+    }
+  }
+  return "?";
+}
+
+void System::run_samples(const SampleGroup& group, double t, const double* y, const double* yp) {
+  for (int c : group.components) {
+    const Slot& slot = slots_[c];
+    gather(slot, y, yp);
+    const LocalState state = local_state(slot, t);
+    Modes modes(std::span<double>(modes_.data() + slot.mode_offset,
+                                  slot.instance->component->declaration().modes.size()));
+    slot.instance->component->on_sample(state, modes);
+  }
+}
+
+double System::next_time_event(double t) const {
+  double next = kInfinity;
+  for (const Slot& slot : slots_) next = std::min(next, slot.instance->component->next_time_event(t));
+  return next;
+}
+
+void System::outputs(double t, const double* y, const double* yp, double* values) {
+  for (std::size_t o = 0; o < model_.outputs.size(); ++o) {
+    const Output& output = model_.outputs[o];
+    const Slot& slot = slots_[output.component];
+    if (output.source == OutputSource::kAcross) {
+      const int net = slot.port_net[output.index];
+      values[o] = net >= 0 ? y[net] : std::nan("");
+    } else if (output.source == OutputSource::kVariable) {
+      values[o] = y[slot.global_var[slot.layout.num_port_vars + output.index]];
+    }
+  }
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    if (outputs_by_component_[c].empty()) continue;
+    const Slot& slot = slots_[c];
+    gather(slot, y, yp);
+    std::fill(local_r_.begin(), local_r_.end(), 0.0);
+    std::fill(local_observed_.begin(), local_observed_.end(), std::nan(""));
+    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
+                                modes_.data() + slot.mode_offset, local_observed_.data());
+    slot.instance->component->evaluate(equations);
+    for (int o : outputs_by_component_[c]) values[o] = local_observed_[model_.outputs[o].index];
+  }
+}
+
+}  // namespace hpsim

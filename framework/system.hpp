@@ -1,0 +1,120 @@
+// The assembled DAE F(t, y, y') = 0 of a model.
+//
+// Unknowns: one across variable per net (nets first), then every component's internal
+// variables. Rows: one per net (the balance "sum of through = 0" of an acausal net, or
+// the driver's equation of a signal net), then one per internal variable. The
+// Jacobian dF/dy + cj dF/dy' is assembled in compressed sparse columns from each
+// component's exact local block; its pattern is the union of those blocks.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framework/model.hpp"
+
+namespace hpsim {
+
+// A non-finite residual: where it first appeared.
+struct NonFiniteResidual {
+  double time = 0.0;
+  std::string component;
+  std::string row;
+};
+
+class System {
+ public:
+  // `model` must outlive the System.
+  explicit System(const Model& model);
+
+  int size() const { return static_cast<int>(start_y_.size()); }
+  int num_nets() const { return static_cast<int>(nets_.size()); }
+  const Model& model() const { return model_; }
+
+  const std::vector<double>& start_y() const { return start_y_; }
+  const std::vector<double>& start_yp() const { return start_yp_; }
+  // 1 for differential unknowns, 0 for algebraic ones (IDA's id vector).
+  const std::vector<double>& differential() const { return differential_; }
+  const std::vector<double>& nominal() const { return nominal_; }
+  // "pressure at [v1.a, o1.b]" or "body.x"; the component that owns it ("" for a net).
+  const std::string& variable_name(int index) const { return variable_names_[index]; }
+  const std::string& variable_owner(int index) const { return variable_owners_[index]; }
+
+  // Residual at (t, y, y'). Returns false if a component produced a non-finite value;
+  // first_non_finite() then says which.
+  bool residual(double t, const double* y, const double* yp, double* r);
+  // CSC values of dF/dy + cj dF/dy' in the pattern below.
+  void jacobian(double t, const double* y, const double* yp, double cj, double* values);
+  const std::vector<std::int64_t>& column_starts() const { return column_starts_; }
+  const std::vector<std::int64_t>& row_indices() const { return row_indices_; }
+  std::size_t nonzeros() const { return row_indices_.size(); }
+  const std::optional<NonFiniteResidual>& first_non_finite() const { return first_non_finite_; }
+
+  // Discrete state and events.
+  std::vector<double>& modes() { return modes_; }
+  int num_zero_crossings() const { return num_zero_crossings_; }
+  void zero_crossings(double t, const double* y, const double* yp, double* g);
+  // `found[i]` is +1/-1 for a zero crossing that rose/fell, 0 otherwise.
+  void handle_zero_crossings(double t, const double* y, const double* yp, const int* found);
+  // The name of zero crossing `index` ("relay.upper"), for diagnostics.
+  std::string zero_crossing_name(int index) const;
+
+  struct SampleGroup {
+    double period = 0.0;
+    double offset = 0.0;
+    std::vector<int> components;  // in netlist order
+  };
+  const std::vector<SampleGroup>& sample_groups() const { return sample_groups_; }
+  void run_samples(const SampleGroup& group, double t, const double* y, const double* yp);
+  double next_time_event(double t) const;
+
+  // Values of the model's outputs at (t, y, y').
+  void outputs(double t, const double* y, const double* yp, double* values);
+
+ private:
+  struct Slot {
+    const ComponentInstance* instance = nullptr;
+    LocalLayout layout;
+    std::vector<int> global_var;  // local variable -> global unknown
+    std::vector<int> global_row;  // local row -> global row
+    std::vector<int> port_net;    // port -> net index (-1: unconnected optional input)
+    int mode_offset = 0;
+    int zero_crossing_offset = 0;
+    std::vector<std::int64_t> jacobian_position;  // local (row, var), row-major -> CSC slot
+  };
+
+  void build_nets();
+  void build_slots();
+  void build_pattern();
+  void gather(const Slot& slot, const double* y, const double* yp);
+  LocalState local_state(const Slot& slot, double t);
+  template <class D>
+  void local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
+                      std::vector<D>& yps, std::vector<D>& rs, double* values);
+
+  const Model& model_;
+  struct NetInfo {
+    std::vector<PortRef> ports;
+    Domain domain = Domain::kHydraulic;
+    int driver = -1;  // component driving a signal net
+  };
+  std::vector<NetInfo> nets_;
+  std::vector<std::vector<int>> port_nets_;  // [component][port] -> net
+  std::vector<Slot> slots_;
+  std::vector<double> start_y_, start_yp_, differential_, nominal_;
+  std::vector<std::string> variable_names_, variable_owners_;
+  std::vector<std::int64_t> column_starts_, row_indices_;
+  std::vector<double> modes_;
+  int num_zero_crossings_ = 0;
+  std::vector<SampleGroup> sample_groups_;
+  std::vector<std::vector<int>> outputs_by_component_;
+  std::optional<NonFiniteResidual> first_non_finite_;
+
+  // Scratch for local evaluation, sized for the largest component.
+  std::vector<double> local_y_, local_yp_, local_r_, local_observed_;
+  std::vector<DualSmall> small_y_, small_yp_, small_r_;
+  std::vector<DualLarge> large_y_, large_yp_, large_r_;
+};
+
+}  // namespace hpsim
