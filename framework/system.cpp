@@ -1,5 +1,7 @@
 #include "framework/system.hpp"
 
+#include "framework/local_jacobian.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -231,28 +233,13 @@ bool System::residual(double t, const double* y, const double* yp, double* r) {
 template <class D>
 void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
                             std::vector<D>& yps, std::vector<D>& rs, double* values) {
-  constexpr int kWidth = static_cast<int>(std::tuple_size_v<decltype(D::derivative)>);
-  const int num_vars = static_cast<int>(slot.global_var.size());
-  const int num_rows = static_cast<int>(slot.global_row.size());
-  for (int start = 0; start < num_vars; start += kWidth) {
-    const int width = std::min(kWidth, num_vars - start);
-    for (int j = 0; j < num_vars; ++j) {
-      ys[j] = D(local_y_[j]);
-      yps[j] = D(local_yp_[j]);
-    }
-    for (int k = 0; k < width; ++k) {
-      ys[start + k].derivative[k] = 1.0;
-      yps[start + k].derivative[k] = cj;
-    }
-    for (int i = 0; i < num_rows; ++i) rs[i] = D(0.0);
-    Equations<D> equations(slot.layout, t, ys.data(), yps.data(), rs.data(),
-                           modes_.data() + slot.mode_offset, nullptr);
-    slot.instance->component->evaluate(equations);
-    for (int i = 0; i < num_rows; ++i) {
-      const std::int64_t* positions = slot.jacobian_position.data() + i * num_vars + start;
-      for (int k = 0; k < width; ++k) values[positions[k]] += rs[i].derivative[k];
-    }
-  }
+  const int num_vars = slot.layout.num_vars();
+  const std::int64_t* positions = slot.jacobian_position.data();
+  evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
+                          local_yp_.data(), modes_.data() + slot.mode_offset, cj, ys, yps, rs,
+                          [&](int row, int var, double value) {
+                            values[positions[row * num_vars + var]] += value;
+                          });
 }
 
 void System::jacobian(double t, const double* y, const double* yp, double cj, double* values) {

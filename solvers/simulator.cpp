@@ -209,8 +209,8 @@ class Integrator {
     };
 
     double t = t0;
-    make_consistent(std::min(t0 + interval, t_end));
-    if (fire_samples(t, next_sample, sample_time, same_time)) restart(t, std::min(t0 + interval, t_end));
+    make_consistent(t0 + interval);
+    if (fire_samples(t, next_sample, sample_time, same_time)) restart(t, t0 + interval);
     record(sink, t);
     long long output_index = 1;
     int events_at_instant = 0;
@@ -237,20 +237,15 @@ class Integrator {
         }
         system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), found.data());
         ++statistics_.zero_crossing_events;
-        if (same_time(t, t_output)) {
-          record(sink, t);
-          ++output_index;
-        }
-        restart(t, std::min(t + interval, t_end));
-        continue;
+        restart(t, t + interval);
+      } else if (same_time(t, t_stop) && !same_time(t, t_end)) {
+        fire_samples(t, next_sample, sample_time, same_time);
+        restart(t, t + interval);
       }
+      // Outputs at an event instant show the values after it (right-continuous).
       if (same_time(t, t_output)) {
         record(sink, t);
         ++output_index;
-      }
-      if (same_time(t, t_stop) && !same_time(t, t_end)) {
-        fire_samples(t, next_sample, sample_time, same_time);
-        restart(t, std::min(t + interval, t_end));
       }
     }
     collect_statistics();

@@ -19,4 +19,4 @@ outputs:
   v: body.v
   a: body.a
   spring_force: spring.force
-simulation: {t_end: 5 s, output_interval: 10 ms, rtol: 1e-8, atol: 1e-10}
+simulation: {t_end: 5 s, output_interval: 1 ms, rtol: 1e-8, atol: 1e-10}

@@ -1,0 +1,124 @@
+// Zero crossings, sample hits and time events in the simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "framework/netlist.hpp"
+#include "framework/recorder.hpp"
+#include "framework/system.hpp"
+#include "solvers/simulator.hpp"
+
+namespace hpsim {
+namespace {
+
+struct EventRun {
+  Model model;
+  MemoryRecorder recorder;
+  SolverStatistics statistics;
+};
+
+EventRun simulate_text(const std::string& text) {
+  EventRun run{load_model_from_string(text, "events.yaml"), {}, {}};
+  System system(run.model);
+  run.statistics = simulate(system, run.model.settings, run.recorder);
+  return run;
+}
+
+// An integrator driven by a relay on its own output: a triangle wave between 0 and 1
+// with slope +-1, switching exactly at t = 1, 2, 3, ...
+constexpr const char* kRelayLoop = R"(
+components:
+  relay: {type: signal.relay, on_threshold: 1, off_threshold: 0, on_value: -1, off_value: 1}
+  integral: {type: signal.integrator}
+connections:
+  - [relay.y, integral.u]
+  - [integral.y, relay.u]
+outputs: {x: integral.y, drive: relay.y}
+simulation: {t_end: 6.5 s, output_interval: 50 ms, rtol: 1e-9, atol: 1e-9}
+)";
+
+TEST(ZeroCrossings, RelayLoopSwitchesAtTheExactTimes) {
+  const EventRun run = simulate_text(kRelayLoop);
+  EXPECT_EQ(run.statistics.zero_crossing_events, 6);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
+    const double t = run.recorder.times[i];
+    const double phase = std::fmod(t, 2.0);
+    const double exact = phase <= 1.0 ? phase : 2.0 - phase;
+    worst = std::max(worst, std::fabs(run.recorder.rows[i][0] - exact));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+// A zero-order hold samples a sine every 0.1 s; integrating the held value gives the
+// rectangle-rule sum exactly.
+constexpr const char* kSampledSine = R"(
+components:
+  wave: {type: signal.sine, amplitude: 1, frequency: 0.5 Hz}
+  hold: {type: signal.sample_hold, period: 0.1 s}
+  sum: {type: signal.integrator}
+connections:
+  - [wave.y, hold.u]
+  - [hold.y, sum.u]
+outputs: {held: hold.y, integral: sum.y}
+simulation: {t_end: 2 s, output_interval: 25 ms, rtol: 1e-9, atol: 1e-10}
+)";
+
+TEST(SampleHits, ZeroOrderHoldHoldsTheSampleUntilTheNextHit) {
+  const EventRun run = simulate_text(kSampledSine);
+  EXPECT_EQ(run.statistics.sample_hits, 20);  // t = 0, 0.1, ..., 1.9 (t_end is not sampled)
+  const double omega = 2.0 * M_PI * 0.5;
+  for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
+    const double t = run.recorder.times[i];
+    const long k = static_cast<long>(std::floor(t / 0.1 + 1e-9));
+    const long hit = std::min(k, 19L);
+    EXPECT_NEAR(run.recorder.rows[i][0], std::sin(omega * 0.1 * hit), 1e-9) << "t = " << t;
+    double integral = 0.0;
+    for (long j = 0; j < k && j < 20; ++j) integral += 0.1 * std::sin(omega * 0.1 * j);
+    if (k < 20) integral += (t - 0.1 * k) * std::sin(omega * 0.1 * k);
+    EXPECT_NEAR(run.recorder.rows[i][1], integral, 1e-7) << "t = " << t;
+  }
+}
+
+// A step input is a time event: the solver stops at it, so the integral's kink sits
+// exactly at t = 0.7 s even with loose tolerances.
+constexpr const char* kStepIntoIntegrator = R"(
+components:
+  step: {type: signal.step, height: 2, time: 0.7 s}
+  ramp: {type: signal.integrator}
+connections:
+  - [step.y, ramp.u]
+outputs: {ramp: ramp.y}
+simulation: {t_end: 1.5 s, output_interval: 0.1 s, rtol: 1e-4, atol: 1e-6}
+)";
+
+TEST(TimeEvents, StepInputRestartsTheSolverAtTheStep) {
+  const EventRun run = simulate_text(kStepIntoIntegrator);
+  EXPECT_GE(run.statistics.restarts, 1);
+  for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
+    const double t = run.recorder.times[i];
+    EXPECT_NEAR(run.recorder.rows[i][0], 2.0 * std::max(0.0, t - 0.7), 1e-9) << "t = " << t;
+  }
+}
+
+// A relay whose mode change cannot stop its own zero crossing: reported, not a hang.
+constexpr const char* kChatteringRelay = R"(
+components:
+  level: {type: signal.constant, value: 1}
+  relay: {type: signal.relay, on_threshold: 0.5, off_threshold: 0.4}
+  clock: {type: signal.sine, amplitude: 1, frequency: 1 Hz}
+  sum: {type: signal.integrator}
+connections:
+  - [clock.y, relay.u]
+  - [relay.y, sum.u]
+outputs: {x: sum.y}
+simulation: {t_end: 2 s}
+)";
+
+TEST(ZeroCrossings, OrdinarySwitchingIsNotMistakenForChattering) {
+  const EventRun run = simulate_text(kChatteringRelay);
+  EXPECT_EQ(run.statistics.zero_crossing_events, 4);  // on and off once per period
+}
+
+}  // namespace
+}  // namespace hpsim
