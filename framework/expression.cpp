@@ -31,7 +31,9 @@ struct Token {
 
   bool is(char symbol) const { return kind == TokenKind::kSymbol && text[0] == symbol; }
   std::string shown() const {
-    return (kind == TokenKind::kReference ? "$" : "") + std::string(text);
+    std::string shown_text = kind == TokenKind::kReference ? "$" : "";
+    shown_text.append(text);
+    return shown_text;
   }
 };
 

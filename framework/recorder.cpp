@@ -53,7 +53,10 @@ CsvRecorder::CsvRecorder(const std::string& path, const std::vector<Output>& out
     io_failure("cannot write", path);
   }
   std::string header = "time";
-  for (const Output& output : outputs) header += "," + csv_field(output.name);
+  for (const Output& output : outputs) {
+    header += ',';
+    header += csv_field(output.name);
+  }
   header += "\n";
   std::fputs(header.c_str(), file_);
 }
