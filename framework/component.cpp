@@ -244,6 +244,13 @@ void Builder::imposes_across(PortId port) {
 void Builder::across_start(PortId port, double start) {
   declaration_.ports.at(port.index).start = start;
 }
+void Builder::connect_internally(PortId a, PortId b) {
+  if (declaration_.ports.at(a.index).domain != declaration_.ports.at(b.index).domain) {
+    throw std::logic_error("internally connected ports must share a domain");
+  }
+  declaration_.internal_connections.emplace_back(a.index, b.index);
+}
+
 void Builder::across_nominal(PortId port, double nominal) {
   declaration_.ports.at(port.index).nominal = nominal;
 }

@@ -154,6 +154,8 @@ struct Declaration {
   std::vector<ModeSpec> modes;
   std::vector<std::string> zero_crossings;
   SamplePeriod sample;
+  // Pairs of ports that are one node inside the component (a chamber's many ports).
+  std::vector<std::pair<int, int>> internal_connections;
 
   int find_port(std::string_view name) const;
   int find_variable(std::string_view name) const;
@@ -196,6 +198,8 @@ class Builder {
   void imposes_across(PortId port);
   void across_start(PortId port, double start);
   void across_nominal(PortId port, double nominal);
+  // Ports `a` and `b` are the same node: their nets are merged.
+  void connect_internally(PortId a, PortId b);
 
   VarId differential(const std::string& name, const std::string& unit, double start,
                      double nominal, const std::string& description);
@@ -280,6 +284,8 @@ class Equations {
 
   double mode(ModeId mode) const { return modes_[mode.index]; }
 
+  // True when observables are being recorded: guards the ones that cost extra work.
+  bool observing() const { return observed_ != nullptr; }
   // Records an observable; free when not recording.
   void observe(ObservableId id, const S& value) {
     if (observed_ != nullptr) observed_[id.index] = value_of(value);
@@ -326,6 +332,9 @@ class Component {
   // Called when zero crossing `index` changes sign (`direction` +1 rising, -1 falling).
   virtual void on_zero_crossing(int /*index*/, int /*direction*/, const LocalState& /*x*/,
                                 Modes& /*modes*/) const {}
+  // Called once at the start, with consistent initial values: sets the modes that
+  // depend on the initial state (a valve that starts open).
+  virtual void initialize_modes(const LocalState& /*x*/, Modes& /*modes*/) const {}
   // Called at each sample hit of the declared sample period.
   virtual void on_sample(const LocalState& /*x*/, Modes& /*modes*/) const {}
   // The first time after `t` at which the component's equations jump (a step input,

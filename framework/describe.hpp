@@ -13,7 +13,7 @@ Declaration declaration_of(const ComponentType& type);
 
 std::string describe_text(const ComponentType& type);
 std::string describe_markdown(const ComponentType& type);
-// The whole component reference: every registered type.
+// The component reference: every built-in type (plugins document themselves).
 std::string component_reference_markdown();
 
 }  // namespace hpsim

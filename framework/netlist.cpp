@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -73,8 +74,20 @@ bool is_plain_number(const std::string& text) {
 struct ValueSource {
   std::string text;
   SourceLocation where;
-  YAML::Node node;  // null for --set values
+  YAML::Node node;             // the netlist node; unused for --set values
+  bool from_override = false;  // given by --set: `node` is meaningless
 };
+
+// The `$name` references in an expression's text.
+std::vector<std::string> referenced_parameters(const std::string& text) {
+  static const std::regex pattern(R"(\$([A-Za-z_][A-Za-z0-9_.]*))");
+  std::vector<std::string> names;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
+       it != std::sregex_iterator(); ++it) {
+    names.push_back((*it)[1].str());
+  }
+  return names;
+}
 
 class Loader;
 
@@ -93,20 +106,34 @@ class ModelParameters {
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   Entry& entry(const std::string& name) { return entries_.at(name); }
   std::optional<Quantity> get(std::string_view name);
+  // Evaluates every parameter, so that an error in one no component uses (or in its
+  // --set override) is still reported.
+  void evaluate_all();
+  // " (with --set a=...)" when `text` depends, directly or through other parameters,
+  // on a value given by --set: an error located in the netlist then names its cause.
+  std::string override_note(const std::string& text) const;
 
  private:
   Loader& loader_;
   std::map<std::string, Entry, std::less<>> entries_;
+  std::vector<std::string> evaluating_;  // the chain being evaluated, to report cycles
 };
 
 class Loader {
  public:
-  Loader(std::string file, const LoadOptions& options)
-      : file_(std::move(file)), options_(options), parameters_(*this) {}
+  Loader(std::string file, const std::string& text, const LoadOptions& options)
+      : file_(std::move(file)), options_(options), parameters_(*this) {
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) lines_.push_back(line);
+  }
 
   Model load(const YAML::Node& root);
   Quantity evaluate(const ValueSource& source, const std::string& context);
   SourceLocation where(const YAML::Node& node) const { return location_of(file_, node); }
+  // A scalar's text and the location of its first character: inside the quotes of a
+  // quoted scalar, so that columns of errors within the text land on the right
+  // character (escape sequences in double quotes can still shift them).
+  ValueSource value_source(const YAML::Node& node) const;
   [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
     throw ModelError(where(node), message);
   }
@@ -127,6 +154,7 @@ class Loader {
   double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
 
   std::string file_;
+  std::vector<std::string> lines_;  // the netlist text
   const LoadOptions& options_;
   ModelParameters parameters_;
   std::map<std::string, ValueSource> component_overrides_;  // "body.mass" -> text
@@ -138,13 +166,53 @@ std::optional<Quantity> ModelParameters::get(std::string_view name) {
   Entry& entry = found->second;
   if (entry.value) return entry.value;
   if (entry.evaluating) {
+    std::string chain;
+    auto start = std::find(evaluating_.begin(), evaluating_.end(), found->first);
+    for (auto it = start; it != evaluating_.end(); ++it) chain += "$" + *it + " -> ";
     throw ModelError(entry.source.where,
-                     fmt::format("parameter '{}' depends on itself", found->first));
+                     fmt::format("parameter '{}' depends on itself: {}${}", found->first, chain,
+                                 found->first));
   }
   entry.evaluating = true;
+  evaluating_.push_back(found->first);
   entry.value = loader_.evaluate(entry.source, fmt::format("parameter '{}'", found->first));
+  evaluating_.pop_back();
   entry.evaluating = false;
   return entry.value;
+}
+
+void ModelParameters::evaluate_all() {
+  for (const auto& [name, entry] : entries_) get(name);
+}
+
+std::string ModelParameters::override_note(const std::string& text) const {
+  std::vector<std::string> pending = referenced_parameters(text);
+  std::set<std::string> visited;
+  std::vector<std::string> overrides;
+  while (!pending.empty()) {
+    const std::string name = pending.back();
+    pending.pop_back();
+    auto found = entries_.find(name);
+    if (found == entries_.end() || !visited.insert(name).second) continue;
+    const ValueSource& source = found->second.source;
+    if (source.from_override) overrides.push_back(fmt::format("--set {}={}", name, source.text));
+    for (std::string& next : referenced_parameters(source.text)) pending.push_back(std::move(next));
+  }
+  if (overrides.empty()) return "";
+  std::sort(overrides.begin(), overrides.end());
+  return fmt::format(" (with {})", join(overrides));
+}
+
+ValueSource Loader::value_source(const YAML::Node& node) const {
+  ValueSource source{node.IsScalar() ? node.Scalar() : "", where(node), node};
+  const int line = source.where.line - 1;
+  const int column = source.where.column - 1;
+  if (line >= 0 && line < static_cast<int>(lines_.size()) &&
+      column < static_cast<int>(lines_[line].size())) {
+    const char first = lines_[line][column];
+    if (first == '"' || first == '\'') source.where.column += 1;
+  }
+  return source;
 }
 
 Quantity Loader::evaluate(const ValueSource& source, const std::string& context) {
@@ -182,8 +250,8 @@ class NetlistParameterReader final : public ParameterReader {
         const Quantity q = loader_.evaluate(*source, context);
         if (!q.dimension.dimensionless() || q.value != std::floor(q.value) ||
             std::fabs(q.value) > 9.0e15) {
-          throw ModelError(source->where,
-                           fmt::format("{}: expected an integer, got '{}'", context, source->text));
+          value_error(*source, fmt::format("{}: expected an integer, got '{}'", context,
+                                           source->text));
         }
         value.integer = static_cast<long long>(q.value);
         break;
@@ -194,8 +262,8 @@ class NetlistParameterReader final : public ParameterReader {
         } else if (source->text == "false" || source->text == "no" || source->text == "off") {
           value.boolean = false;
         } else {
-          throw ModelError(source->where, fmt::format("{}: expected true or false, got '{}'",
-                                                      context, source->text));
+          value_error(*source, fmt::format("{}: expected true or false, got '{}'", context,
+                                           source->text));
         }
         break;
       case ParameterKind::kChoice:
@@ -214,9 +282,10 @@ class NetlistParameterReader final : public ParameterReader {
   [[noreturn]] void fail(const std::string& parameter, const std::string& message) override {
     SourceLocation where = loader_.where(entry_);
     if (!parameter.empty()) {
-      if (std::optional<ValueSource> source = find(parameter)) where = source->where;
-      throw ModelError(where, fmt::format("component '{}' ({}): parameter '{}': {}", component_,
-                                          type_, parameter, message));
+      const std::string text = fmt::format("component '{}' ({}): parameter '{}': {}", component_,
+                                           type_, parameter, message);
+      if (std::optional<ValueSource> source = find(parameter)) value_error(*source, text);
+      throw ModelError(where, text);
     }
     throw ModelError(where, fmt::format("component '{}' ({}): {}", component_, type_, message));
   }
@@ -227,13 +296,17 @@ class NetlistParameterReader final : public ParameterReader {
     if (override_entry != loader_.component_overrides_.end()) return override_entry->second;
     const YAML::Node node = entry_[name];
     if (!node) return std::nullopt;
-    if (node.IsScalar()) return ValueSource{node.Scalar(), loader_.where(node), node};
-    return ValueSource{"", loader_.where(node), node};
+    return loader_.value_source(node);
+  }
+
+  // An error about a value: located at it, and naming the --set values it depends on.
+  [[noreturn]] void value_error(const ValueSource& source, const std::string& message) const {
+    throw ModelError(source.where, message + loader_.parameters_.override_note(source.text));
   }
 
   double real_value(const ValueSource& source, const ParameterSpec& spec,
                     const std::string& context) {
-    if (source.node && !source.node.IsScalar()) {
+    if (!source.from_override && !source.node.IsScalar()) {
       throw ModelError(source.where, fmt::format("{}: expected a value in {}", context,
                                                  spec.unit.empty() ? "1" : spec.unit));
     }
@@ -242,11 +315,10 @@ class NetlistParameterReader final : public ParameterReader {
     if (q.dimension != expected.dimension) {
       const bool bare_number_as_si = q.dimension.dimensionless() && is_plain_number(source.text);
       if (!bare_number_as_si) {
-        throw ModelError(source.where,
-                         fmt::format("{}: '{}' has dimension {} but {} ({}) was expected", context,
-                                     source.text, q.dimension.to_string(),
-                                     spec.unit.empty() ? "1" : spec.unit,
-                                     expected.dimension.to_string()));
+        value_error(source, fmt::format("{}: '{}' has dimension {} but {} ({}) was expected",
+                                        context, source.text, q.dimension.to_string(),
+                                        spec.unit.empty() ? "1" : spec.unit,
+                                        expected.dimension.to_string()));
       }
     }
     return q.value;
@@ -254,19 +326,32 @@ class NetlistParameterReader final : public ParameterReader {
 
   std::vector<double> list_value(const ValueSource& source, const ParameterSpec& spec,
                                  const std::string& context) {
-    if (!source.node || !source.node.IsSequence()) {
+    YAML::Node list = source.node;
+    if (source.from_override) {
+      // A --set list is written as in the netlist: "[0, 1 s, 2 s]".
+      try {
+        list = YAML::Load(source.text);
+      } catch (const YAML::Exception&) {
+        list = YAML::Node();
+      }
+    }
+    if (!list.IsSequence()) {
       throw ModelError(source.where,
                        fmt::format("{}: expected a list of values in {}, e.g. [1, 2, 3]", context,
                                    spec.unit.empty() ? "1" : spec.unit));
     }
     std::vector<double> values;
-    for (const YAML::Node& element : source.node) {
+    for (const YAML::Node& element : list) {
+      // Elements of a --set list have no location of their own: report the --set.
+      ValueSource element_source =
+          source.from_override ? ValueSource{element.IsScalar() ? element.Scalar() : "",
+                                             source.where, element, true}
+                               : loader_.value_source(element);
       if (!element.IsScalar()) {
-        throw ModelError(loader_.where(element), fmt::format("{}: list elements must be values",
-                                                             context));
+        throw ModelError(element_source.where,
+                         fmt::format("{}: list elements must be values", context));
       }
-      values.push_back(
-          real_value(ValueSource{element.Scalar(), loader_.where(element), element}, spec, context));
+      values.push_back(real_value(element_source, spec, context));
     }
     return values;
   }
@@ -326,10 +411,11 @@ void Loader::load_parameters(const YAML::Node& node) {
       const std::string name = it->first.Scalar();
       if (!is_identifier(name)) fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
       if (!it->second.IsScalar()) fail(it->second, fmt::format("parameter '{}' must be a value", name));
-      parameters_.add(name, ValueSource{it->second.Scalar(), where(it->second), it->second});
+      parameters_.add(name, value_source(it->second));
     }
   }
   apply_parameter_overrides();
+  parameters_.evaluate_all();
 }
 
 void Loader::apply_parameter_overrides() {
@@ -337,11 +423,13 @@ void Loader::apply_parameter_overrides() {
     const SourceLocation where{fmt::format("--set {}={}", name, text), 0, 0};
     if (name.find('.') == std::string::npos) {
       if (!parameters_.contains(name)) {
-        throw ModelError(where, fmt::format("the model has no parameter '{}'", name));
+        throw ModelError(where, fmt::format("the model has no parameter '{}' (to set a component "
+                                            "parameter, write component.parameter=value)",
+                                            name));
       }
-      parameters_.entry(name).source = ValueSource{text, where, {}};
+      parameters_.entry(name).source = ValueSource{text, where, {}, true};
     } else {
-      component_overrides_[name] = ValueSource{text, where, {}};
+      component_overrides_[name] = ValueSource{text, where, {}, true};
     }
   }
 }
@@ -361,16 +449,22 @@ void Loader::load_fluid(const YAML::Node& node, Model& model) {
     if (known == nullptr) {
       fail(it->first, fmt::format("unknown fluid property '{}' (known: {})", key, join(names)));
     }
-    const ValueSource source{it->second.Scalar(), where(it->second), it->second};
+    if (!it->second.IsScalar()) fail(it->second, fmt::format("fluid '{}' must be a value", key));
+    const ValueSource source = value_source(it->second);
     const std::string context = fmt::format("fluid '{}'", key);
     const Quantity q = evaluate(source, context);
     const Quantity expected = parse_unit(known->unit);
     if (q.dimension != expected.dimension &&
         !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-      fail(it->second, fmt::format("{}: '{}' has dimension {} but {} was expected", context,
-                                   source.text, q.dimension.to_string(), known->unit));
+      throw ModelError(source.where,
+                       fmt::format("{}: '{}' has dimension {} but {} was expected{}", context,
+                                   source.text, q.dimension.to_string(), known->unit,
+                                   parameters_.override_note(source.text)));
     }
-    if (!(q.value > 0.0)) fail(it->second, fmt::format("{}: must be > 0", context));
+    if (!(q.value > 0.0)) {
+      throw ModelError(source.where, fmt::format("{}: must be > 0{}", context,
+                                                 parameters_.override_note(source.text)));
+    }
     model.fluid.set(key, q.value);
   }
 }
@@ -422,12 +516,17 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     const std::string component = key.substr(0, key.find('.'));
     const std::string parameter = key.substr(key.find('.') + 1);
     const int index = model.find_component(component);
-    if (index < 0) throw ModelError(source.where, fmt::format("no component '{}'", component));
+    if (index < 0) {
+      throw ModelError(source.where, fmt::format("the model has no component '{}'", component));
+    }
     const Declaration& declaration = model.components[index].component->declaration();
     if (declaration.find_parameter(parameter) < 0) {
-      throw ModelError(source.where, fmt::format("component '{}' ({}) has no parameter '{}'",
-                                                 component, model.components[index].type->name,
-                                                 parameter));
+      std::vector<std::string> known;
+      for (const auto& spec : declaration.parameters) known.push_back(spec.name);
+      throw ModelError(source.where,
+                       fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})",
+                                   component, model.components[index].type->name, parameter,
+                                   join(known)));
     }
   }
 }
@@ -457,7 +556,7 @@ PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {
 void Loader::load_connections(const YAML::Node& node, Model& model) {
   if (!node) return;
   if (!node.IsSequence()) fail(node, "'connections:' must be a list of nets, e.g. - [a.p, b.p]");
-  std::map<std::pair<int, int>, SourceLocation> used;
+  std::map<std::pair<int, int>, std::pair<SourceLocation, std::size_t>> used;  // -> where, net
   for (const YAML::Node& net_node : node) {
     if (!net_node.IsSequence() || net_node.size() < 2) {
       fail(net_node, "a net must be a list of at least two ports, e.g. [orifice.b, volume.a]");
@@ -474,11 +573,15 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
       const PortRef ref = resolve_port(port_node, model);
       const std::string name = model.port_name(ref);
       auto [previous, inserted] = used.emplace(std::make_pair(ref.component, ref.port),
-                                               where(port_node));
+                                               std::make_pair(where(port_node), model.nets.size()));
+      if (!inserted && previous->second.second == model.nets.size()) {
+        fail(port_node, fmt::format("port '{}' is listed twice in one net (also at {})", name,
+                                    previous->second.first.to_string()));
+      }
       if (!inserted) {
         fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
                                     "connections in one net",
-                                    name, previous->second.to_string()));
+                                    name, previous->second.first.to_string()));
       }
       const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
       if (first == nullptr) {
@@ -606,14 +709,16 @@ double Loader::real_setting(const YAML::Node& node, const std::string& key,
                             const std::string& unit) {
   const YAML::Node value = node[key];
   if (!value.IsScalar()) fail(value, fmt::format("simulation '{}' must be a value", key));
-  const ValueSource source{value.Scalar(), where(value), value};
+  const ValueSource source = value_source(value);
   const std::string context = fmt::format("simulation '{}'", key);
   const Quantity q = evaluate(source, context);
   const Quantity expected = parse_unit(unit);
   if (q.dimension != expected.dimension &&
       !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-    fail(value, fmt::format("{}: '{}' has dimension {} but {} was expected", context, source.text,
-                            q.dimension.to_string(), unit));
+    throw ModelError(source.where,
+                     fmt::format("{}: '{}' has dimension {} but {} was expected{}", context,
+                                 source.text, q.dimension.to_string(), unit,
+                                 parameters_.override_note(source.text)));
   }
   return q.value;
 }
@@ -662,7 +767,16 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
   }
   if (options_.t_end) settings.t_end = *options_.t_end;
   if (!(settings.t_end > settings.t_start)) {
-    throw ModelError(node ? where(node) : SourceLocation{file_, 0, 0},
+    // Point at the value that was given last: --t-end, else t_end, else t_start.
+    SourceLocation location{file_, 0, 0};
+    if (options_.t_end) {
+      location.file = fmt::format("--t-end {:g} s", *options_.t_end);
+    } else if (node && node["t_end"]) {
+      location = where(node["t_end"]);
+    } else if (node && node["t_start"]) {
+      location = where(node["t_start"]);
+    }
+    throw ModelError(location,
                      fmt::format("simulation t_end ({:g} s) must be after t_start ({:g} s)",
                                  settings.t_end, settings.t_start));
   }
@@ -680,7 +794,7 @@ Model load_model_from_string(const std::string& text, const std::string& path,
     throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
                      "malformed YAML: " + error.msg);
   }
-  Loader loader(path, options);
+  Loader loader(path, text, options);
   try {
     return loader.load(root);
   } catch (const YAML::Exception& error) {

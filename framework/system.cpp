@@ -35,6 +35,29 @@ void System::build_nets() {
     nets_.push_back(std::move(net));
   };
   for (const Net& net : model_.nets) add_net(net.ports);
+  // Ports a component joins internally share one net: merge theirs.
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    for (const auto& [first, second] : components[c].component->declaration().internal_connections) {
+      const int kept = port_nets_[c][first];
+      const int merged = port_nets_[c][second];
+      if (kept >= 0 && merged >= 0 && kept != merged) {
+        for (const PortRef& ref : nets_[merged].ports) {
+          nets_[kept].ports.push_back(ref);
+          port_nets_[ref.component][ref.port] = kept;
+        }
+        nets_[merged].ports.clear();
+      } else if (kept >= 0 && merged < 0) {
+        nets_[kept].ports.push_back(PortRef{static_cast<int>(c), second});
+        port_nets_[c][second] = kept;
+      } else if (kept < 0 && merged >= 0) {
+        nets_[merged].ports.push_back(PortRef{static_cast<int>(c), first});
+        port_nets_[c][first] = merged;
+      } else if (kept < 0 && merged < 0) {
+        add_net({PortRef{static_cast<int>(c), first}, PortRef{static_cast<int>(c), second}});
+      }
+    }
+  }
+  remove_empty_nets();
   for (std::size_t c = 0; c < components.size(); ++c) {
     const auto& ports = components[c].component->declaration().ports;
     for (std::size_t p = 0; p < ports.size(); ++p) {
@@ -79,6 +102,22 @@ void System::build_nets() {
     differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
     variable_names_.push_back(fmt::format("{} at {}", info.across_name, port_list));
     variable_owners_.emplace_back();
+  }
+}
+
+void System::remove_empty_nets() {
+  std::vector<int> renumbered(nets_.size(), -1);
+  std::vector<NetInfo> kept;
+  for (std::size_t n = 0; n < nets_.size(); ++n) {
+    if (nets_[n].ports.empty()) continue;
+    renumbered[n] = static_cast<int>(kept.size());
+    kept.push_back(std::move(nets_[n]));
+  }
+  nets_ = std::move(kept);
+  for (auto& ports : port_nets_) {
+    for (int& net : ports) {
+      if (net >= 0) net = renumbered[net];
+    }
   }
 }
 
@@ -279,6 +318,19 @@ void System::handle_zero_crossings(double t, const double* y, const double* yp, 
       }
     }
   }
+}
+
+bool System::initialize_modes(double t, const double* y, const double* yp) {
+  const std::vector<double> before = modes_;
+  for (const Slot& slot : slots_) {
+    const Declaration& declaration = slot.instance->component->declaration();
+    if (declaration.modes.empty()) continue;
+    gather(slot, y, yp);
+    const LocalState state = local_state(slot, t);
+    Modes modes(std::span<double>(modes_.data() + slot.mode_offset, declaration.modes.size()));
+    slot.instance->component->initialize_modes(state, modes);
+  }
+  return modes_ != before;
 }
 
 std::string System::zero_crossing_name(int index) const {

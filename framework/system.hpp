@@ -57,6 +57,8 @@ class System {
   void zero_crossings(double t, const double* y, const double* yp, double* g);
   // `found[i]` is +1/-1 for a zero crossing that rose/fell, 0 otherwise.
   void handle_zero_crossings(double t, const double* y, const double* yp, const int* found);
+  // Lets every component set its modes from the initial state; true if any changed.
+  bool initialize_modes(double t, const double* y, const double* yp);
   // The name of zero crossing `index` ("relay.upper"), for diagnostics.
   std::string zero_crossing_name(int index) const;
 
@@ -85,6 +87,7 @@ class System {
   };
 
   void build_nets();
+  void remove_empty_nets();
   void build_slots();
   void build_pattern();
   void gather(const Slot& slot, const double* y, const double* yp);

@@ -120,11 +120,11 @@ int ComponentHarness::variable_slot(const std::string& variable) const {
   return layout_.num_port_vars + index;
 }
 
-void ComponentHarness::randomize(std::uint32_t seed) {
+void ComponentHarness::randomize(std::uint32_t seed, double spread) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   for (std::size_t j = 0; j < y.size(); ++j) {
-    y[j] = start_[j] + nominal_[j] * uniform(generator);
+    y[j] = start_[j] + spread * nominal_[j] * uniform(generator);
     yp[j] = nominal_[j] * uniform(generator);
   }
 }

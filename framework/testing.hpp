@@ -38,9 +38,9 @@ class ComponentHarness {
   int port_slot(const std::string& port) const;
   int variable_slot(const std::string& variable) const;
 
-  // Sets every local value to start + nominal * uniform(-1, 1), and the derivatives to
-  // nominal * uniform(-1, 1) (per unit time), from a seeded generator.
-  void randomize(std::uint32_t seed);
+  // Sets every local value to start + spread * nominal * uniform(-1, 1), and the
+  // derivatives to nominal * uniform(-1, 1) (per unit time), from a seeded generator.
+  void randomize(std::uint32_t seed, double spread = 1.0);
 
   std::vector<double> residual() const;
   double observable(const std::string& name) const;

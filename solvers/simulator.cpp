@@ -210,6 +210,9 @@ class Integrator {
 
     double t = t0;
     make_consistent(t0 + interval);
+    if (system_.initialize_modes(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
+      restart(t, t0 + interval);
+    }
     if (fire_samples(t, next_sample, sample_time, same_time)) restart(t, t0 + interval);
     record(sink, t);
     long long output_index = 1;

@@ -33,12 +33,26 @@ class BreakingVolume final : public ComponentBase<BreakingVolume> {
 
 }  // namespace hpsim
 
-HPSIM_REGISTER_COMPONENT(hpsim::BreakingVolume, "test.breaking_volume")
-
 namespace hpsim {
 namespace {
 
+// Registered on first use, marked as not built-in so the component reference skips it.
+void register_breaking_volume() {
+  static const bool registered = [] {
+    Registry::instance().set_origin("tests/test_failures.cpp");
+    Registry::instance().add({"test.breaking_volume", BreakingVolume::kDescription,
+                              [](Builder& b) -> std::unique_ptr<Component> {
+                                return std::make_unique<BreakingVolume>(b);
+                              },
+                              {}});
+    Registry::instance().set_origin("built-in");
+    return true;
+  }();
+  (void)registered;
+}
+
 std::string failure_message(const std::string& text) {
+  register_breaking_volume();
   const Model model = load_model_from_string(text, "failing.yaml");
   System system(model);
   MemoryRecorder recorder;

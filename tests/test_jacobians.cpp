@@ -16,34 +16,70 @@ namespace {
 
 using Parameters = std::map<std::string, std::string>;
 
-// Parameter sets that reach every branch a type has; types not listed are built
-// with their defaults and in-bounds placeholders.
-const std::map<std::string, std::vector<Parameters>>& variants() {
-  static const std::map<std::string, std::vector<Parameters>> table = {
+struct Variant {
+  Parameters parameters;
+  double spread = 1.0;  // of the random states around their start values, in nominals
+};
+
+// Parameter sets that reach every branch a type has; types not listed are built with
+// their defaults and in-bounds placeholders.
+const std::map<std::string, std::vector<Variant>>& variants() {
+  static const std::map<std::string, std::vector<Variant>> table = {
       {"translational.prescribed_motion",
-       {{{"kind", "sine"}, {"amplitude", "0.05 m"}, {"frequency", "2 Hz"}},
-        {{"kind", "step"}, {"height", "0.1 m"}, {"time", "0.2 s"}, {"rise_time", "1 s"}},
-        {{"kind", "table"}, {"times", "[0, 1, 2]"}, {"values", "[0, 0.3, 0.1]"}}}},
-      {"signal.relay", {{{"on_threshold", "1"}, {"off_threshold", "-1"}}}},
-      {"signal.table", {{{"times", "[0, 1, 2]"}, {"values", "[0, 2, -1]"}}}},
-      {"hydraulic.turbulent_orifice", {{{"diameter", "1 mm"}}, {{"diameter", "1 mm"},
-                                                                {"transition_pressure", "10 Pa"}}}},
+       {{{{"kind", "sine"}, {"amplitude", "0.05 m"}, {"frequency", "2 Hz"}}},
+        {{{"kind", "step"}, {"height", "0.1 m"}, {"time", "0.2 s"}, {"rise_time", "1 s"}}},
+        {{{"kind", "table"}, {"times", "[0, 1, 2]"}, {"values", "[0, 0.3, 0.1]"}}}}},
+      {"signal.relay", {{{{"on_threshold", "1"}, {"off_threshold", "-1"}}}}},
+      {"signal.table", {{{{"times", "[0, 1, 2]"}, {"values", "[0, 2, -1]"}}}}},
+      {"hydraulic.turbulent_orifice",
+       {{{{"diameter", "1 mm"}}}, {{{"diameter", "1 mm"}, {"transition_pressure", "10 Pa"}}}}},
+      {"hydraulic.orifice", {{{{"diameter", "1 mm"}}, 0.2}, {{{"diameter", "2 mm"}}, 3.0}}},
+      {"hydraulic.chamber", {{{{"volume", "1 L"}, {"p0", "20 bar"}, {"ports", "3"}}, 0.5},
+                             {{{"volume", "1 L"}, {"p0", "1 bar"}}, 0.9}}},
+      {"hydraulic.check_valve",
+       {{{{"cracking_pressure", "0.5 bar"}, {"gradient", "1 L/min/bar"}}, 1.0},
+        {{{"law", "orifice"}, {"cracking_pressure", "0.5 bar"}, {"saturation_pressure", "2 bar"},
+          {"diameter", "3 mm"}},
+         1.0},
+        {{{"cracking_pressure", "0.5 bar"}, {"gradient", "1 L/min/bar"}, {"hysteresis", "0.2 bar"}},
+         1.0}}},
+      {"hydraulic.accumulator",
+       {{{{"volume", "0.5 L"}, {"precharge", "53 bar"}, {"p0", "70 bar"}}, 0.1},
+        {{{"volume", "0.5 L"}, {"precharge", "53 bar"}, {"p0", "40 bar"}}, 0.1}}},
+      {"hydraulic.cylinder",
+       {{{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
+          {"p0", "70 bar"}, {"coulomb_friction", "100 N"}, {"viscous_friction", "50 N*s/m"}},
+         0.1},
+        {{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
+          {"p0", "70 bar"}, {"z0", "0.1 m"}},
+         0.1},
+        {{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
+          {"p0", "70 bar"}, {"z0", "-0.1 m"}},
+         0.1}}},
+      {"hydraulic.servo_valve",
+       {{{{"max_area", "5 mm^2"}}, 2.0}, {{{"max_area", "5 mm^2"}, {"hysteresis", "0.1"}}, 2.0}}},
+      {"hydraulic.line", {{{{"diameter", "13 mm"}, {"length", "2.5 m"}, {"p0", "30 bar"}}, 0.2}}},
+      {"hydraulic.flow_source", {{{{"flow", "12 L/min"}}}}},
   };
   return table;
 }
 
 TEST(ComponentJacobian, EveryRegisteredTypeMatchesFiniteDifferences) {
   int checked = 0;
+  int types = 0;
   for (const ComponentType* type : Registry::instance().all()) {
-    std::vector<Parameters> parameter_sets = {{}};
+    if (type->origin != "built-in") continue;
+    ++types;
+    std::vector<Variant> variant_list = {Variant{}};
     if (auto found = variants().find(type->name); found != variants().end()) {
-      parameter_sets = found->second;
+      variant_list = found->second;
     }
-    for (const Parameters& parameters : parameter_sets) {
-      ComponentHarness harness(type->name, parameters);
-      for (std::uint32_t seed = 1; seed <= 5; ++seed) {
-        harness.randomize(seed);
+    for (const Variant& variant : variant_list) {
+      ComponentHarness harness(type->name, variant.parameters);
+      for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+        harness.randomize(seed, variant.spread);
         harness.time = 0.37 * seed;
+        for (double& mode : harness.modes) mode = seed % 2;
         EXPECT_LT(harness.jacobian_error(), 1e-5)
             << type->name << " seed " << seed << "\nexact:\n"
             << harness.jacobian(1.0) << "\nfinite differences:\n"
@@ -52,7 +88,7 @@ TEST(ComponentJacobian, EveryRegisteredTypeMatchesFiniteDifferences) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, static_cast<int>(Registry::instance().all().size()));
+  EXPECT_GE(checked, types);
 }
 
 TEST(ComponentJacobian, DetectsAWrongDerivative) {

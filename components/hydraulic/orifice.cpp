@@ -1,0 +1,62 @@
+#include <numbers>
+
+#include "components/hydraulic/fluid_properties.hpp"
+#include "components/hydraulic/turbulent_flow.hpp"
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// Orifice with the flow-number law of the paper (Eqs. 2-5).
+//   q = (rho/rho0) Cq A sqrt(2|dp|/rho) sign(dp),  Cq = Cq_max tanh(2 lambda/lambda_crit)
+class Orifice final : public ComponentBase<Orifice> {
+ public:
+  static constexpr const char* kDescription =
+      "Orifice with the flow-number law (paper Eqs. 2-5), flow from a to b.\n"
+      "  q = (rho/rho0) Cq A sqrt(2|dp|/rho) sign(dp),  dp = p_a - p_b\n"
+      "  Cq = Cq_max tanh(2 lambda / lambda_crit),  lambda = D_h sqrt(2|dp|/rho) / nu\n"
+      "  A = pi d^2/4, D_h = 4A/P_w = d; rho = rho(p_mean) from the fluid model\n"
+      "Laminar (q ~ dp) at small lambda, turbulent (q ~ sqrt|dp|) above lambda_crit; smooth\n"
+      "through dp = 0 with no event.";
+
+  explicit Orifice(Builder& b) : fluid_(b) {
+    diameter_ = b.real("diameter", "m", std::nullopt, Bounds::positive(), "orifice diameter");
+    area_ = std::numbers::pi / 4.0 * diameter_ * diameter_;
+    cq_max_ = b.real("cq_max", "1", 0.7, Bounds::open_closed(0.0, 1.0),
+                     "discharge coefficient at high flow number");
+    lambda_crit_ = b.real("lambda_crit", "1", 1000.0, Bounds::positive(), "critical flow number");
+    viscosity_ = b.fluid_real("viscosity", "viscosity", "m^2/s", Bounds::positive(),
+                              "kinematic viscosity");
+    a_ = b.port("a", Domain::kHydraulic, "inlet (positive flow leaves a)");
+    b_ = b.port("b", Domain::kHydraulic, "outlet");
+    flow_ = b.observable("flow", "m^3/s", "flow from a to b (at reference density)");
+    pressure_drop_ = b.observable("dp", "Pa", "pressure drop p_a - p_b");
+    flow_number_ = b.observable("flow_number", "1", "flow number lambda");
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    const S dp = x.across(a_) - x.across(b_);
+    const S mean_pressure = 0.5 * (x.across(a_) + x.across(b_));
+    const S density_ratio = fluid_.density_ratio(mean_pressure);
+    const S density = fluid_.reference_density() * density_ratio;
+    const S q = density_ratio * flow_number_orifice_flow(dp, density, area_, diameter_, cq_max_,
+                                                         lambda_crit_, viscosity_);
+    x.add_through(a_, q);
+    x.add_through(b_, -q);
+    x.observe(flow_, q);
+    x.observe(pressure_drop_, dp);
+    if (x.observing()) {
+      x.observe(flow_number_, diameter_ / viscosity_ * std::sqrt(2.0 * std::fabs(value_of(dp)) / value_of(density)));
+    }
+  }
+
+ private:
+  FluidProperties fluid_;
+  double diameter_ = 0.0, area_ = 0.0, cq_max_ = 0.0, lambda_crit_ = 0.0, viscosity_ = 0.0;
+  PortId a_, b_;
+  ObservableId flow_, pressure_drop_, flow_number_;
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::Orifice, "hydraulic.orifice")

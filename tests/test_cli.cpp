@@ -1,0 +1,267 @@
+// The hpsim command line, run as a process in a fresh temporary directory.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kModels = std::string(HPSIM_SOURCE_DIR) + "/models/basics/";
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> read_lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Single-quotes `word` for /bin/sh.
+std::string shell_quote(const std::string& word) {
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  // root_/work is the CLI's working directory; its stdout and stderr go beside it, so
+  // that work/ holds only what the CLI wrote.
+  void SetUp() override {
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    root_ = fs::temp_directory_path() / ("hpsim-cli-" + test + "-" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(work());
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  fs::path work() const { return root_ / "work"; }
+
+  CommandResult hpsim(const std::vector<std::string>& arguments) const {
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "literal" + string&&.
+    std::string command = "cd ";
+    command.append(shell_quote(work().string())).append(" && ").append(shell_quote(HPSIM_CLI_PATH));
+    for (const std::string& argument : arguments) command.append(" ").append(shell_quote(argument));
+    command.append(" >").append(shell_quote((root_ / "stdout").string()));
+    command.append(" 2>").append(shell_quote((root_ / "stderr").string()));
+    const int status = std::system(command.c_str());
+    CommandResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = read_text(root_ / "stdout");
+    result.err = read_text(root_ / "stderr");
+    return result;
+  }
+
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(work() / name) << text;
+  }
+
+  // The names of the files in the working directory.
+  std::set<std::string> files() const {
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(work())) names.insert(entry.path().filename());
+    return names;
+  }
+
+  // Column `name` of a CSV written by `hpsim run`, and its time column.
+  std::vector<double> column(const std::string& csv, const std::string& name,
+                             std::vector<double>* times = nullptr) const {
+    const std::vector<std::string> lines = read_lines(work() / csv);
+    if (lines.empty()) return {};
+    std::vector<std::string> header;
+    std::stringstream fields(lines[0]);
+    for (std::string field; std::getline(fields, field, ',');) header.push_back(field);
+    const auto index = std::find(header.begin(), header.end(), name) - header.begin();
+    std::vector<double> values;
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      std::stringstream row(lines[i]);
+      std::string field;
+      for (long j = 0; j <= index && std::getline(row, field, ','); ++j) {
+        if (j == 0 && times != nullptr) times->push_back(std::stod(field));
+      }
+      values.push_back(std::stod(field));
+    }
+    return values;
+  }
+
+  fs::path root_;
+};
+
+// The first time `x` changes sign, by linear interpolation.
+double first_zero_crossing(const std::vector<double>& t, const std::vector<double>& x) {
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if ((x[i - 1] < 0) != (x[i] < 0)) return t[i - 1] + x[i - 1] / (x[i - 1] - x[i]) * (t[i] - t[i - 1]);
+  }
+  return NAN;
+}
+
+// The closed form of mass_spring_damper.yaml (k = 100 N/m, c = 0.4 N*s/m): x =
+// x0 e^(-zeta wn t) (cos wd t + zeta/sqrt(1 - zeta^2) sin wd t) first vanishes at
+// wd t = pi/2 + asin(zeta).
+double exact_first_zero(double mass) {
+  const double wn = std::sqrt(100.0 / mass);
+  const double zeta = 0.4 / (2.0 * std::sqrt(100.0 * mass));
+  return (M_PI / 2.0 + std::asin(zeta)) / (wn * std::sqrt(1.0 - zeta * zeta));
+}
+
+TEST_F(Cli, RunWritesTheCsvAndItsUnits) {
+  const CommandResult run = hpsim({"run", kModels + "mass_spring_damper.yaml", "-o", "out.csv"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("5001 rows"), std::string::npos) << run.out;
+  EXPECT_EQ(files(), (std::set<std::string>{"out.csv", "out.units.csv"}));
+  const std::vector<std::string> lines = read_lines(work() / "out.csv");
+  ASSERT_EQ(lines.size(), 5002u);  // header + 5001 rows
+  EXPECT_EQ(lines[0], "time,x,v,a,spring_force");
+  EXPECT_EQ(lines[1].rfind("0,0.01,0,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines.back().rfind("5,", 0), 0u) << lines.back();
+  const std::vector<std::string> units = read_lines(work() / "out.units.csv");
+  EXPECT_EQ(units, (std::vector<std::string>{"name,unit", "time,s", "x,m", "v,m/s", "a,m/s^2",
+                                             "spring_force,N"}));
+}
+
+TEST_F(Cli, TEndShortensTheRun) {
+  const CommandResult run =
+      hpsim({"run", kModels + "mass_spring_damper.yaml", "-o", "out.csv", "--t-end", "1 s", "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out, "");  // -q
+  std::vector<double> times;
+  column("out.csv", "x", &times);
+  ASSERT_EQ(times.size(), 1001u);
+  EXPECT_DOUBLE_EQ(times.back(), 1.0);
+}
+
+TEST_F(Cli, SetChangesTheResult) {
+  const std::string model = kModels + "mass_spring_damper.yaml";
+  ASSERT_EQ(hpsim({"run", model, "-o", "light.csv", "--t-end", "1 s"}).exit_code, 0);
+  const CommandResult heavy = hpsim({"run", model, "-o", "heavy.csv", "--t-end", "1 s", "--set", "m=2 kg"});
+  ASSERT_EQ(heavy.exit_code, 0) << heavy.err;
+  std::vector<double> t_light, t_heavy;
+  const std::vector<double> x_light = column("light.csv", "x", &t_light);
+  const std::vector<double> x_heavy = column("heavy.csv", "x", &t_heavy);
+  // The period grows by sqrt(2) with twice the mass.
+  EXPECT_NEAR(first_zero_crossing(t_light, x_light), exact_first_zero(1.0), 1e-5);
+  EXPECT_NEAR(first_zero_crossing(t_heavy, x_heavy), exact_first_zero(2.0), 1e-5);
+  EXPECT_NEAR(first_zero_crossing(t_heavy, x_heavy) / first_zero_crossing(t_light, x_light),
+              std::sqrt(2.0), 0.01);
+}
+
+TEST_F(Cli, CheckPrintsTheSystemSize) {
+  // Nets: ground (imposed, algebraic) and body (differential); internal: the ground's
+  // force, the spring's extension, the mass's position.
+  const CommandResult msd = hpsim({"check", kModels + "mass_spring_damper.yaml"});
+  ASSERT_EQ(msd.exit_code, 0) << msd.err;
+  EXPECT_NE(msd.out.find("components: 4\n"), std::string::npos) << msd.out;
+  EXPECT_NE(msd.out.find("nets: 2\n"), std::string::npos) << msd.out;
+  EXPECT_NE(msd.out.find("unknowns: 5 (3 differential, 2 algebraic)"), std::string::npos) << msd.out;
+  EXPECT_NE(msd.out.find("Jacobian nonzeros: 15\n"), std::string::npos) << msd.out;
+  // The chamber's pressure is differential; the supply's pressure and flow are algebraic.
+  const CommandResult fill = hpsim({"check", kModels + "orifice_fill.yaml", "--set", "supply=50 bar"});
+  ASSERT_EQ(fill.exit_code, 0) << fill.err;
+  EXPECT_NE(fill.out.find("unknowns: 3 (1 differential, 2 algebraic)"), std::string::npos) << fill.out;
+  EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cli, ListAndDescribe) {
+  const CommandResult list = hpsim({"list"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("hydraulic.volume "), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("translational.mass "), std::string::npos) << list.out;
+
+  const CommandResult volume = hpsim({"describe", "hydraulic.volume"});
+  ASSERT_EQ(volume.exit_code, 0) << volume.err;
+  for (const char* text : {"ports:", "hydraulic (pressure [Pa]", "parameters:", "volume ",
+                           "required, > 0 m^3", "q = (V / B) dp/dt"}) {
+    EXPECT_NE(volume.out.find(text), std::string::npos) << "no '" << text << "' in:\n" << volume.out;
+  }
+
+  const CommandResult unknown = hpsim({"describe", "nosuch.type"});
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("unknown component type 'nosuch.type'"), std::string::npos) << unknown.err;
+}
+
+TEST_F(Cli, NetlistErrorIsLocatedAndLeavesNoOutput) {
+  write("bad.yaml", R"(components:
+  ground: {type: translational.ground}
+  body: {type: translational.mass, mass: -1 kg}
+connections:
+  - [ground.p, body.p]
+)");
+  const CommandResult run = hpsim({"run", "bad.yaml", "-o", "out.csv"});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.err.find("bad.yaml:3:42: component 'body'"), std::string::npos) << run.err;
+  EXPECT_EQ(files(), std::set<std::string>{"bad.yaml"});
+}
+
+TEST_F(Cli, BadArgumentsFail) {
+  const std::string model = kModels + "mass_spring_damper.yaml";
+  const CommandResult missing = hpsim({"run", "nosuch.yaml"});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("nosuch.yaml"), std::string::npos) << missing.err;
+
+  const CommandResult set = hpsim({"run", model, "--set", "m"});
+  EXPECT_NE(set.exit_code, 0);
+  EXPECT_NE(set.err.find("'m' is not of the form name=value"), std::string::npos) << set.err;
+
+  const CommandResult t_end = hpsim({"run", model, "--t-end", "1 m"});
+  EXPECT_NE(t_end.exit_code, 0);
+  EXPECT_NE(t_end.err.find("--t-end: '1 m' has dimension m"), std::string::npos) << t_end.err;
+
+  const CommandResult unknown_set = hpsim({"check", model, "--set", "body.colour=red"});
+  EXPECT_NE(unknown_set.exit_code, 0);
+  EXPECT_NE(unknown_set.err.find("--set body.colour=red: component 'body'"), std::string::npos)
+      << unknown_set.err;
+
+  const CommandResult bogus = hpsim({"bogus"});
+  EXPECT_NE(bogus.exit_code, 0);
+  EXPECT_NE(bogus.err.find("unknown command 'bogus'"), std::string::npos) << bogus.err;
+
+  const CommandResult none = hpsim({});
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.err.find("subcommand is required"), std::string::npos) << none.err;
+  EXPECT_TRUE(files().empty());  // and no default <model>.csv either
+}
+
+TEST_F(Cli, SolverFailureLeavesNoOutput) {
+  // Five steps per output interval are far too few for the orifice fill.
+  std::string netlist = read_text(kModels + "orifice_fill.yaml");
+  const std::size_t settings = netlist.find("simulation:");
+  ASSERT_NE(settings, std::string::npos);
+  netlist = netlist.substr(0, settings) + "simulation: {t_end: 0.5 s, max_steps: 5}\n";
+  write("fail.yaml", netlist);
+  write("keep.csv", "earlier result\n");
+
+  const CommandResult fresh = hpsim({"run", "fail.yaml", "-o", "out.csv"});
+  EXPECT_NE(fresh.exit_code, 0);
+  EXPECT_NE(fresh.err.find("simulation failed at t = "), std::string::npos) << fresh.err;
+  EXPECT_NE(fresh.err.find("IDA_TOO_MUCH_WORK"), std::string::npos) << fresh.err;
+  EXPECT_NE(fresh.err.find("max_steps"), std::string::npos) << fresh.err;  // the hint
+
+  // An earlier result under the same name is left as it was.
+  EXPECT_NE(hpsim({"run", "fail.yaml", "-o", "keep.csv"}).exit_code, 0);
+  EXPECT_EQ(read_text(work() / "keep.csv"), "earlier result\n");
+  EXPECT_EQ(files(), (std::set<std::string>{"fail.yaml", "keep.csv"}));  // no out.csv, no .tmp-*
+}
+
+}  // namespace
