@@ -133,13 +133,26 @@ int main(int argc, char** argv) {
   check->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
 
-  app.add_subcommand("list", "list the component types");
+  CLI::App* list = app.add_subcommand("list", "list the component types");
 
   CLI::App* describe = app.add_subcommand("describe", "ports, parameters and equations of a type");
   describe->add_option("type", type_name, "component type, e.g. hydraulic.volume");
   describe->add_flag("--all", all, "every type");
   describe->add_flag("--markdown", markdown, "Markdown, as in docs/components.md");
 
+  // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
+  const auto is_command = [&](const std::string& word) {
+    for (const CLI::App* command : {run, check, list, describe}) {
+      if (command->check_name(word)) return true;
+    }
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
+    std::cerr << fmt::format("hpsim: error: unknown command '{}' (commands: run, check, list, "
+                             "describe; see --help)\n",
+                             argv[1]);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
     if (describe->parsed() && !all && type_name.empty()) {

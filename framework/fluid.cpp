@@ -5,13 +5,16 @@
 namespace hpsim {
 
 namespace {
+constexpr double kHuge = 1e300;
 constexpr std::array<Fluid::Key, 6> kFluidKeys{{
-    {"density", "kg/m^3", "density at atmospheric pressure (with its entrained air)"},
-    {"bulk_modulus", "Pa", "bulk modulus of the liquid"},
-    {"viscosity", "m^2/s", "kinematic viscosity"},
-    {"air_fraction", "1", "entrained air volume per liquid volume at atmospheric pressure"},
-    {"polytropic_index", "1", "polytropic index of the entrained air"},
-    {"vapour_pressure", "Pa", "vapour pressure (absolute)"},
+    {"density", "kg/m^3", "density at atmospheric pressure (with its entrained air)", 0.0, false,
+     kHuge},
+    {"bulk_modulus", "Pa", "bulk modulus of the liquid", 0.0, false, kHuge},
+    {"viscosity", "m^2/s", "kinematic viscosity", 0.0, false, kHuge},
+    {"air_fraction", "1", "entrained air volume per liquid volume at atmospheric pressure", 0.0,
+     true, 1.0},
+    {"polytropic_index", "1", "polytropic index of the entrained air", 1.0, true, 1.67},
+    {"vapour_pressure", "Pa", "vapour pressure (absolute)", 0.0, false, kHuge},
 }};
 }  // namespace
 

@@ -26,6 +26,9 @@ struct Fluid {
     std::string_view name;
     std::string_view unit;
     std::string_view description;
+    double lower;       // admissible range: lower < value (or <= when lower_closed) <= upper
+    bool lower_closed;
+    double upper;
   };
   static std::span<const Key> keys();
 };

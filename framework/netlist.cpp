@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "framework/describe.hpp"
 #include "framework/expression.hpp"
 #include "framework/units.hpp"
 
@@ -102,6 +103,7 @@ class ModelParameters {
   explicit ModelParameters(Loader& loader) : loader_(loader) {}
   void add(const std::string& name, ValueSource source) {
     entries_[name] = Entry{std::move(source), std::nullopt, false};
+    declared_.push_back(name);
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   Entry& entry(const std::string& name) { return entries_.at(name); }
@@ -116,6 +118,7 @@ class ModelParameters {
  private:
   Loader& loader_;
   std::map<std::string, Entry, std::less<>> entries_;
+  std::vector<std::string> declared_;    // names in netlist order, to report errors in it
   std::vector<std::string> evaluating_;  // the chain being evaluated, to report cycles
 };
 
@@ -146,6 +149,8 @@ class Loader {
   void apply_parameter_overrides();
   void load_fluid(const YAML::Node& node, Model& model);
   void load_components(const YAML::Node& node, Model& model);
+  // "" or a note naming the keys of a component's entry that its type does not declare.
+  std::string unknown_parameters_note(const YAML::Node& entry, const ComponentType& type);
   void load_connections(const YAML::Node& node, Model& model);
   void check_signal_inputs(const Model& model);
   void load_outputs(const YAML::Node& node, Model& model);
@@ -154,7 +159,7 @@ class Loader {
   double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
 
   std::string file_;
-  std::vector<std::string> lines_;  // the netlist text
+  std::vector<std::string> lines_;  // the netlist text, to see whether a scalar is quoted
   const LoadOptions& options_;
   ModelParameters parameters_;
   std::map<std::string, ValueSource> component_overrides_;  // "body.mass" -> text
@@ -182,7 +187,7 @@ std::optional<Quantity> ModelParameters::get(std::string_view name) {
 }
 
 void ModelParameters::evaluate_all() {
-  for (const auto& [name, entry] : entries_) get(name);
+  for (const std::string& name : declared_) get(name);
 }
 
 std::string ModelParameters::override_note(const std::string& text) const {
@@ -461,8 +466,13 @@ void Loader::load_fluid(const YAML::Node& node, Model& model) {
                                    source.text, q.dimension.to_string(), known->unit,
                                    parameters_.override_note(source.text)));
     }
-    if (!(q.value > 0.0)) {
-      throw ModelError(source.where, fmt::format("{}: must be > 0{}", context,
+    const bool above_lower = known->lower_closed ? q.value >= known->lower : q.value > known->lower;
+    if (!above_lower || !(q.value <= known->upper)) {
+      const std::string range =
+          known->upper < 1e299 ? fmt::format("in {}{:g}, {:g}]", known->lower_closed ? "[" : "(",
+                                             known->lower, known->upper)
+                               : fmt::format("> {:g}", known->lower);
+      throw ModelError(source.where, fmt::format("{}: must be {}{}", context, range,
                                                  parameters_.override_note(source.text)));
     }
     model.fluid.set(key, q.value);
@@ -494,8 +504,9 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     ComponentInstance instance{name, type, nullptr, where(it->first)};
     try {
       instance.component = construct_component(*type, reader);
-    } catch (const ModelError&) {
-      throw;
+    } catch (const ModelError& error) {
+      // A misspelt parameter first shows up as a missing required one: name it too.
+      throw ModelError(error.where(), error.message() + unknown_parameters_note(entry, *type));
     } catch (const std::exception& error) {
       fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
     }
@@ -529,6 +540,22 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
                                    join(known)));
     }
   }
+}
+
+std::string Loader::unknown_parameters_note(const YAML::Node& entry, const ComponentType& type) {
+  const Declaration declaration = declaration_of(type);
+  std::vector<std::string> unknown;
+  for (auto key = entry.begin(); key != entry.end(); ++key) {
+    const std::string parameter = key->first.Scalar();
+    if (parameter != "type" && declaration.find_parameter(parameter) < 0) {
+      unknown.push_back(fmt::format("'{}' at {}", parameter, where(key->first).to_string()));
+    }
+  }
+  if (unknown.empty()) return "";
+  std::vector<std::string> known;
+  for (const auto& spec : declaration.parameters) known.push_back(spec.name);
+  return fmt::format(" (unknown parameters: {}; {} has: {})", join(unknown), type.name,
+                     join(known));
 }
 
 PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {

@@ -72,6 +72,7 @@ void System::build_nets() {
     const DomainInfo& info = domain_info(net.domain);
     std::optional<double> start;
     std::string start_port;
+    bool start_imposed = false;
     double nominal = 0.0;
     bool derivative_used = false;
     bool imposed = false;
@@ -80,7 +81,12 @@ void System::build_nets() {
       const PortSpec& spec = components[ref.component].component->declaration().ports[ref.port];
       const std::string name = model_.port_name(ref);
       port_list += (port_list.empty() ? "" : ", ") + name;
-      if (spec.start) {
+      // An imposer's start is the imposed value: it wins over the others' guesses.
+      if (spec.start && spec.imposes_across) {
+        start = spec.start;
+        start_port = name;
+        start_imposed = true;
+      } else if (spec.start && !start_imposed) {
         if (start && std::fabs(*start - *spec.start) > 1e-12 * std::max(1.0, std::fabs(*start))) {
           const SourceLocation where = n < model_.nets.size()
                                            ? model_.nets[n].location

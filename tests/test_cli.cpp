@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -94,6 +95,10 @@ class Cli : public ::testing::Test {
     std::stringstream fields(lines[0]);
     for (std::string field; std::getline(fields, field, ',');) header.push_back(field);
     const auto index = std::find(header.begin(), header.end(), name) - header.begin();
+    if (index == static_cast<long>(header.size())) {
+      ADD_FAILURE() << "no column " << name << " in " << csv;
+      return {};
+    }
     std::vector<double> values;
     for (std::size_t i = 1; i < lines.size(); ++i) {
       std::stringstream row(lines[i]);

@@ -73,6 +73,12 @@ TEST(LoaderErrors, MissingRequiredParameter) {
   body: {type: translational.mass, x0: 1 m}
 )",
                "net.yaml:3:9", {"component 'body'", "missing required parameter 'mass'", "kg"});
+  // A misspelt name is named as well.
+  expect_error(R"(components:
+  body: {type: translational.mass, mas: 1 kg}
+)",
+               "net.yaml:2:9",
+               {"missing required parameter 'mass'", "unknown parameters: 'mas' at net.yaml:2:36"});
 }
 
 TEST(LoaderErrors, ValueOutOfBounds) {

@@ -22,10 +22,12 @@ S smooth_unit_clamp(const S& x, double width) {
   return smooth_ramp(x, width) - smooth_ramp(x - 1.0, width);
 }
 
-// Clamps x to [-1, 1]: x itself inside [-1 + width, 1 - width], corners rounded.
+// Clamps x to [-1, 1]: x itself for |x| <= 1 - width/2, exactly +-1 for |x| >= 1 + width/2,
+// the corners rounded in between.
 template <class S>
 S smooth_symmetric_clamp(const S& x, double width) {
-  return x - smooth_ramp(x - 1.0 + width, 2.0 * width) + smooth_ramp(-x - 1.0 + width, 2.0 * width);
+  return x - smooth_ramp(x - 1.0 + 0.5 * width, width) +
+         smooth_ramp(-x - 1.0 + 0.5 * width, width);
 }
 
 }  // namespace hpsim

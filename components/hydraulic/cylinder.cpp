@@ -22,7 +22,8 @@ class Cylinder final : public ComponentBase<Cylinder> {
       "Double-acting single-rod cylinder / damper body (paper Eq. 1, corrected sign).\n"
       "  z: extension from mid-stroke, dz/dt = v_rod - v_body\n"
       "  V_r = V_dead_r + A_r (L/2 - z)    rebound chamber (annulus, A_r = pi (D^2 - d^2)/4)\n"
-      "  V_c = V_dead_c + A_c (L/2 + z)    compression chamber (piston, A_c = pi D^2/4)\n"
+      "  V_c = V_dead_c + A_c (L/2 + z)    compression chamber (piston, A_c = pi D^2/4;\n"
+      "                                    A_c = A_r with through_rod)\n"
       "  q_r = (rho/rho0)(V_r/E dp_r/dt - A_r dz/dt), q_c = (rho/rho0)(V_c/E dp_c/dt + A_c dz/dt)\n"
       "  force T = p_r A_r - p_c A_c + p_atm (A_c - A_r) + c_v dz/dt + F_c tanh(dz/dt / v_s)\n"
       "          + end stops (Hunt-Crossley: k e (1 + alpha de/dt), e = penetration past L/2)\n"
@@ -34,8 +35,10 @@ class Cylinder final : public ComponentBase<Cylinder> {
     const double rod = b.real("rod_diameter", "m", std::nullopt, Bounds::positive(),
                               "rod diameter d");
     b.require(rod < piston, "rod_diameter", "rod diameter must be smaller than the piston's");
-    piston_area_ = std::numbers::pi / 4.0 * piston * piston;
-    annulus_area_ = piston_area_ - std::numbers::pi / 4.0 * rod * rod;
+    const bool through_rod = b.boolean("through_rod", false,
+                                       "rod on both sides: both chambers are annuli");
+    annulus_area_ = std::numbers::pi / 4.0 * (piston * piston - rod * rod);
+    piston_area_ = through_rod ? annulus_area_ : std::numbers::pi / 4.0 * piston * piston;
     stroke_ = b.real("stroke", "m", std::nullopt, Bounds::positive(), "full stroke L");
     dead_rebound_ = b.real("dead_volume_rebound", "m^3", 50e-6, Bounds::positive(),
                            "rebound chamber volume at full extension");

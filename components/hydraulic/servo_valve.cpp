@@ -19,7 +19,7 @@ class ServoValve final : public ComponentBase<ServoValve> {
       "  opening xo = sat(x_h); x_h follows x through a play of width hysteresis (Eq. 40)\n"
       "  xo > 0: P->A, B->T open, area A_max xo;  xo < 0: P->B, A->T, area A_max |xo|\n"
       "  edge flow q = (rho/rho0) Cq A sqrt(2/rho) dp/(dp^2 + dp_t^2)^(1/4), plus leakage\n"
-      "  sat(): smooth clamp to [-1, 1]";
+      "  sat(): clamp to [-1, 1], corners rounded over 0.01; fully open for |x| >= 1.005";
 
   explicit ServoValve(Builder& b) : fluid_(b) {
     natural_frequency_ = b.real("natural_frequency", "rad/s", 100.0,
@@ -52,11 +52,15 @@ class ServoValve final : public ComponentBase<ServoValve> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    constexpr double kSaturationWidth = 0.02;
+    // Openings saturate exactly at +-1 from |x| = 1 + w/2; the command is limited just
+    // beyond that so a saturated command opens the valve fully and the spool cannot wind up.
+    constexpr double kSaturationWidth = 0.01;
+    constexpr double kCommandLimit = 1.0 + kSaturationWidth;
     const S& position = x.value(position_);
     const S& speed = x.value(speed_);
     const double wn = natural_frequency_;
-    const S command = smooth_symmetric_clamp(S(x.signal(command_)), kSaturationWidth);
+    const S command =
+        kCommandLimit * smooth_symmetric_clamp(S(x.signal(command_)) / kCommandLimit, kSaturationWidth);
     x.set_residual(position_, x.derivative(position_) - speed);
     x.set_residual(speed_, x.derivative(speed_) -
                                (wn * wn * (command - position) - 2.0 * damping_ratio_ * wn * speed));
@@ -70,8 +74,10 @@ class ServoValve final : public ComponentBase<ServoValve> {
       seen = played;
     }
     const S opening = smooth_symmetric_clamp(seen, kSaturationWidth);
-    const S forward = smooth_ramp(opening, kSaturationWidth) + leakage_;
-    const S reverse = smooth_ramp(-opening, kSaturationWidth) + leakage_;
+    // Edge areas are exact for |opening| >= w/2; the rounding leaves a lap of w/8 of the
+    // full area on each edge at the centre, of the order of the leakage.
+    const S forward = smooth_ramp(opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
+    const S reverse = smooth_ramp(-opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
     const S& p_p = x.across(p_);
     const S& p_t = x.across(t_);
     const S& p_a = x.across(a_);
