@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "framework/csv_table.hpp"
+#include "framework/damper_loop.hpp"
 #include "framework/describe.hpp"
 #include "framework/netlist.hpp"
 #include "framework/recorder.hpp"
@@ -83,6 +85,24 @@ int command_check(const std::string& model_path, const LoadOptions& options) {
   return 0;
 }
 
+int command_loop(const std::string& csv_path, const std::string& period_text,
+                 const std::string& velocity_text, const std::string& displacement_column,
+                 const std::string& velocity_column, const std::string& force_column) {
+  double period = 0.0, at_velocity = 0.0;
+  try {
+    period = hpsim::parse_value_as(period_text, "s");
+    at_velocity = hpsim::parse_value_as(velocity_text, "m/s");
+  } catch (const hpsim::UnitError& error) {
+    throw CLI::ValidationError("loop", error.what());
+  }
+  const hpsim::CsvTable table = hpsim::read_csv(csv_path);
+  const hpsim::DamperLoopMetrics metrics = hpsim::analyze_damper_loop(
+      table.column("time"), table.column(displacement_column), table.column(velocity_column),
+      table.column(force_column), period, at_velocity);
+  std::cout << csv_path << ": " << hpsim::format_damper_loop(metrics);
+  return 0;
+}
+
 int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
@@ -140,16 +160,27 @@ int main(int argc, char** argv) {
   describe->add_flag("--all", all, "every type");
   describe->add_flag("--markdown", markdown, "Markdown, as in docs/components.md");
 
+  std::string csv_path, period = "", at_velocity = "0.34 m/s";
+  std::string displacement_column = "displacement", velocity_column = "velocity",
+              force_column = "force";
+  CLI::App* loop = app.add_subcommand("loop", "F-V / F-D loop metrics of a damper rig run");
+  loop->add_option("csv", csv_path, "CSV written by `run`")->required()->check(CLI::ExistingFile);
+  loop->add_option("--period", period, "period of the stroke, e.g. '(1/3) s' or 0.3333")->required();
+  loop->add_option("--at", at_velocity, "velocity at which branch forces are read (0.34 m/s)");
+  loop->add_option("--displacement", displacement_column, "displacement column (displacement)");
+  loop->add_option("--velocity", velocity_column, "velocity column (velocity)");
+  loop->add_option("--force", force_column, "force column (force)");
+
   // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
   const auto is_command = [&](const std::string& word) {
-    for (const CLI::App* command : {run, check, list, describe}) {
+    for (const CLI::App* command : {run, check, list, describe, loop}) {
       if (command->check_name(word)) return true;
     }
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::cerr << fmt::format("hpsim: error: unknown command '{}' (commands: run, check, list, "
-                             "describe; see --help)\n",
+                             "describe, loop; see --help)\n",
                              argv[1]);
     return 2;
   }
@@ -166,6 +197,10 @@ int main(int argc, char** argv) {
     if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
+    if (loop->parsed()) {
+      return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,
+                          force_column);
+    }
     return command_list();
   } catch (const CLI::ParseError& error) {
     return app.exit(error);

@@ -317,7 +317,7 @@ class Parser {
     return *unit;
   }
 
-  // primary := $name | "(" expression ")" | function "(" args ")" | constant | unit
+  // primary := $name | "(" expression ")" [unit] | function "(" args ")" | constant | unit
   Quantity primary() {
     const Token& token = advance();
     if (token.kind == TokenKind::kReference) {
@@ -336,7 +336,14 @@ class Parser {
     if (token.is('(')) {
       const Quantity inner = expression();
       expect_closing(token.column);
-      return inner;
+      // "(1/3) s": a unit right after a parenthesis applies to it, as after a number.
+      const Token& next = peek();
+      if (next.kind != TokenKind::kIdentifier || is_constant(next.text) || peek(1).is('(')) {
+        return inner;
+      }
+      Quantity unit = unit_symbol(advance());
+      if (peek().is('^')) unit = raise_by_exponent(unit);
+      return finite({inner.value * unit.value, inner.dimension * unit.dimension}, next.column);
     }
     if (token.kind == TokenKind::kEnd) fail("expression ends where a value was expected", token.column);
     fail("expected a value, not '" + token.shown() + "'", token.column);

@@ -39,9 +39,9 @@ std::string Model::port_name(const PortRef& ref) const {
 
 namespace {
 
-const std::set<std::string> kTopLevelKeys = {"model",  "description", "parameters",
-                                             "fluid",  "components",  "connections",
-                                             "outputs", "simulation"};
+const std::set<std::string> kTopLevelKeys = {"model",      "description", "include_parameters",
+                                             "parameters", "fluid",       "components",
+                                             "connections", "outputs",    "simulation"};
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -145,6 +145,7 @@ class Loader {
   friend class NetlistParameterReader;
 
   void check_map_keys(const YAML::Node& map, const std::string& what);
+  void include_parameters(const YAML::Node& node);
   void load_parameters(const YAML::Node& node);
   void apply_parameter_overrides();
   void load_fluid(const YAML::Node& node, Model& model);
@@ -389,7 +390,8 @@ Model Loader::load(const YAML::Node& root) {
     if (kTopLevelKeys.count(key) == 0) {
       fail(it->first,
            fmt::format("unknown top-level key '{}' (expected one of: model, description, "
-                       "parameters, fluid, components, connections, outputs, simulation)",
+                       "include_parameters, parameters, fluid, components, connections, "
+                       "outputs, simulation)",
                        key));
     }
   }
@@ -397,6 +399,7 @@ Model Loader::load(const YAML::Node& root) {
   model.file = file_;
   model.name = root["model"] ? root["model"].as<std::string>()
                              : std::filesystem::path(file_).stem().string();
+  include_parameters(root["include_parameters"]);
   load_parameters(root["parameters"]);
   load_fluid(root["fluid"], model);
   if (!root["components"]) fail(root, "the netlist has no 'components:' section");
@@ -406,6 +409,55 @@ Model Loader::load(const YAML::Node& root) {
   load_outputs(root["outputs"], model);
   load_simulation(root["simulation"], model);
   return model;
+}
+
+void Loader::include_parameters(const YAML::Node& node) {
+  if (!node) return;
+  std::vector<YAML::Node> entries;
+  if (node.IsScalar()) {
+    entries.push_back(node);
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& entry : node) entries.push_back(entry);
+  } else {
+    fail(node, "'include_parameters:' must be a file name or a list of file names");
+  }
+  for (const YAML::Node& entry : entries) {
+    if (!entry.IsScalar()) fail(entry, "'include_parameters:' entries must be file names");
+    const std::filesystem::path path =
+        std::filesystem::path(file_).parent_path() / entry.Scalar();
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(entry, fmt::format("cannot open the parameter file '{}'", path.string()));
+    std::ostringstream text;
+    text << in.rdbuf();
+    YAML::Node included;
+    try {
+      included = YAML::Load(text.str());
+    } catch (const YAML::Exception& error) {
+      throw ModelError(SourceLocation{path.string(), error.mark.line + 1, error.mark.column + 1},
+                       "malformed YAML: " + error.msg);
+    }
+    if (!included.IsMap()) {
+      throw ModelError(SourceLocation{path.string(), 1, 1},
+                       "a parameter file must be a map of name: value");
+    }
+    std::set<std::string> seen;
+    for (auto it = included.begin(); it != included.end(); ++it) {
+      const SourceLocation key_location = location_of(path.string(), it->first);
+      const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
+      if (!is_identifier(name)) {
+        throw ModelError(key_location, fmt::format("'{}' is not a valid parameter name", name));
+      }
+      if (!seen.insert(name).second) {
+        throw ModelError(key_location, fmt::format("duplicate parameter '{}'", name));
+      }
+      if (!it->second.IsScalar()) {
+        throw ModelError(location_of(path.string(), it->second),
+                         fmt::format("parameter '{}' must be a value", name));
+      }
+      parameters_.add(name, ValueSource{it->second.Scalar(), location_of(path.string(), it->second),
+                                        it->second});
+    }
+  }
 }
 
 void Loader::load_parameters(const YAML::Node& node) {

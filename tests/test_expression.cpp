@@ -256,5 +256,16 @@ TEST(Expression, RandomInputOnlyThrowsExpressionError) {
   }
 }
 
+TEST(Expression, UnitAfterParenthesesAppliesToTheGroup) {
+  const Quantity period = evaluate_expression("(1/3) s", nullptr);
+  EXPECT_NEAR(period.value, 1.0 / 3.0, 1e-15);
+  EXPECT_EQ(period.dimension, parse_unit("s").dimension);
+  const Quantity area = evaluate_expression("(2 + 3) mm^2", nullptr);
+  EXPECT_NEAR(area.value, 5e-6, 1e-20);
+  EXPECT_EQ(area.dimension, parse_unit("m^2").dimension);
+  // A constant or a call after the parenthesis is not a unit: "(2) pi" lacks an operator.
+  EXPECT_THROW(evaluate_expression("(2) pi", nullptr), ExpressionError);
+}
+
 }  // namespace
 }  // namespace hpsim

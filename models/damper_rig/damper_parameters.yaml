@@ -1,0 +1,18 @@
+# Damper data shared by every rig variant (and by the quarter car and the truck).
+# Paper values where it gives them (its Abbreviations table); the rest chosen once, with
+# sources, in docs/reproduction.md ("Damper parameters").
+piston_diameter: 60 mm            # chosen: heavy-truck strut size
+rod_diameter: 30 mm               # chosen
+stroke: 200 mm                    # chosen
+dead_volume: 50 cm^3              # paper: vol0, each chamber
+piston_orifice_diameter: 3 mm     # chosen: 18-21 kN at 0.34 m/s (hydraulic), paper 14-26 kN
+chamber_pressure: 7 MPa           # chosen = the accumulators' initial pressure
+accumulator_volume: 0.2 L         # chosen
+precharge: 5.3 MPa                # paper: P_a
+accumulator_pressure: 7 MPa       # paper: P_LL, P_LU
+gamma: 1.4                        # adiabatic gas at ride frequencies
+cracking_pressure: 0.5 MPa        # paper: P_crack,i
+check_valve_gradient: 1 L/min/bar # paper: grad_i
+# Rig excitation: z = amplitude sin(2 pi frequency t)
+amplitude: 25 mm
+frequency: 3 Hz
