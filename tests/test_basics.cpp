@@ -138,3 +138,34 @@ TEST(MassSpringDamper, StatisticsAreReported) {
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+TEST(RotationalDomain, TorsionalOscillatorMatchesClosedForm) {
+  // J phi'' + k phi = 0 with phi(0) = 0.1 rad: phi = 0.1 cos(sqrt(k/J) t).
+  SimulationRun run{load_model_from_string(R"(
+components:
+  support: {type: rotational.fixed}
+  shaft: {type: rotational.spring, stiffness: 50 N*m/rad, angle0: 0.1 rad}
+  flywheel: {type: rotational.inertia, inertia: 0.5 kg*m^2, phi0: 0.1 rad}
+connections:
+  - [support.p, shaft.a]
+  - [shaft.b, flywheel.p]
+outputs: {phi: flywheel.phi, torque: support.torque}
+simulation: {t_end: 2 s, output_interval: 10 ms, rtol: 1e-9, atol: 1e-10}
+)", "torsion.yaml"), {}, {}};
+  System system(run.model);
+  simulate(system, run.model.settings, run.recorder);
+  const std::vector<double> phi = run.column("phi");
+  const std::vector<double> torque = run.column("torque");
+  for (std::size_t i = 0; i < phi.size(); ++i) {
+    const double t = run.recorder.times[i];
+    EXPECT_NEAR(phi[i], 0.1 * std::cos(10.0 * t), 1e-6) << t;
+    // The twisted shaft drags its support along: the support feels +k phi.
+    EXPECT_NEAR(torque[i], 50.0 * phi[i], 1e-4) << t;
+  }
+}
+
+}  // namespace
+}  // namespace hpsim

@@ -1,22 +1,27 @@
+#include "components/mechanical/axis.hpp"
 #include "components/mechanical/tension.hpp"
 #include "framework/registry.hpp"
 
 namespace hpsim {
 
-// Linear viscous damper between flanges a and b.
+// Linear viscous damper between flanges a and b (translational or rotational).
 //   T = c (v_b - v_a)        tension, applied as +T at b and -T at a
-class Damper final : public ComponentBase<Damper> {
+template <class Axis>
+class LinearDamper final : public ComponentBase<LinearDamper<Axis>> {
  public:
   static constexpr const char* kDescription =
-      "Linear viscous damper between flanges a and b.\n"
-      "  T = c (v_b - v_a)       tension: resists the relative velocity";
+      Axis::kHasGravity ? "Linear viscous damper between flanges a and b.\n"
+                          "  T = c (v_b - v_a)       tension: resists the relative velocity"
+                        : "Linear rotational damper between flanges a and b.\n"
+                          "  T = c (w_b - w_a)       torque: resists the relative speed";
 
-  explicit Damper(Builder& b) {
-    damping_ = b.real("damping", "N*s/m", std::nullopt, Bounds::non_negative(), "damping c");
-    a_ = b.port("a", Domain::kTranslational, "flange a");
-    b_ = b.port("b", Domain::kTranslational, "flange b");
-    force_ = b.observable("force", "N", "tension");
-    velocity_ = b.observable("velocity", "m/s", "relative velocity v_b - v_a");
+  explicit LinearDamper(Builder& b) {
+    damping_ = b.real("damping", Axis::kDampingUnit, std::nullopt, Bounds::non_negative(),
+                      "damping c");
+    a_ = b.port("a", Axis::kDomain, "flange a");
+    b_ = b.port("b", Axis::kDomain, "flange b");
+    effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "tension");
+    velocity_ = b.observable("velocity", Axis::kVelocityUnit, "relative velocity b - a");
   }
 
   template <class S>
@@ -24,16 +29,17 @@ class Damper final : public ComponentBase<Damper> {
     const S relative_velocity = x.across(b_) - x.across(a_);
     const S tension = damping_ * relative_velocity;
     apply_tension(x, a_, b_, tension);
-    x.observe(force_, tension);
+    x.observe(effort_, tension);
     x.observe(velocity_, relative_velocity);
   }
 
  private:
   double damping_ = 0.0;
   PortId a_, b_;
-  ObservableId force_, velocity_;
+  ObservableId effort_, velocity_;
 };
 
 }  // namespace hpsim
 
-HPSIM_REGISTER_COMPONENT(hpsim::Damper, "translational.damper")
+HPSIM_REGISTER_COMPONENT(hpsim::LinearDamper<hpsim::TranslationalAxis>, "translational.damper")
+HPSIM_REGISTER_COMPONENT(hpsim::LinearDamper<hpsim::RotationalAxis>, "rotational.damper")

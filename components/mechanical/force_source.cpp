@@ -1,33 +1,39 @@
+#include "components/mechanical/axis.hpp"
 #include "framework/registry.hpp"
 
 namespace hpsim {
 
-// Applies the force of its signal input to its net, in the + direction.
-//   f = -u      (the net feels +u)
-class ForceSource final : public ComponentBase<ForceSource> {
+// Applies the force (torque) of its signal input to its net, in the + direction.
+//   through = -u      (the net receives +u)
+template <class Axis>
+class EffortSource final : public ComponentBase<EffortSource<Axis>> {
  public:
   static constexpr const char* kDescription =
-      "Ideal force source: pushes its net with the force given by signal input u [N].\n"
-      "  through = -u  (the net receives +u)";
+      Axis::kHasGravity
+          ? "Ideal force source: pushes its net with the force given by signal input u [N].\n"
+            "  through = -u  (the net receives +u)"
+          : "Ideal torque source: drives its net with the torque of signal input u [N*m].\n"
+            "  through = -u  (the net receives +u)";
 
-  explicit ForceSource(Builder& b) {
-    port_ = b.port("p", Domain::kTranslational, "flange the force acts on");
-    input_ = b.signal_input("u", "force [N]");
-    force_ = b.observable("force", "N", "applied force");
+  explicit EffortSource(Builder& b) {
+    port_ = b.port("p", Axis::kDomain, "flange the effort acts on");
+    input_ = b.signal_input("u", std::string(Axis::kEffort) + " [" + Axis::kEffortUnit + "]");
+    effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "applied effort");
   }
 
   template <class S>
   void residual(Equations<S>& x) const {
     x.add_through(port_, -x.signal(input_));
-    x.observe(force_, x.signal(input_));
+    x.observe(effort_, x.signal(input_));
   }
 
  private:
   PortId port_;
   PortId input_;
-  ObservableId force_;
+  ObservableId effort_;
 };
 
 }  // namespace hpsim
 
-HPSIM_REGISTER_COMPONENT(hpsim::ForceSource, "translational.force")
+HPSIM_REGISTER_COMPONENT(hpsim::EffortSource<hpsim::TranslationalAxis>, "translational.force")
+HPSIM_REGISTER_COMPONENT(hpsim::EffortSource<hpsim::RotationalAxis>, "rotational.torque")

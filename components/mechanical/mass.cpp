@@ -1,42 +1,55 @@
+#include "components/mechanical/axis.hpp"
 #include "framework/registry.hpp"
 
 namespace hpsim {
 
-// A point mass on one axis (positive up when gravity is on).
-//   f = m dv/dt + m g      f: force from the net on the mass, g only with gravity
+// A lumped inertia on one axis: a point mass (translational, positive up when gravity is
+// on) or a rotating inertia.
+//   f = m dv/dt + m g      f: force (torque) from the net, g only with gravity
 //   dx/dt = v
-class Mass final : public ComponentBase<Mass> {
+template <class Axis>
+class Inertia final : public ComponentBase<Inertia<Axis>> {
  public:
   static constexpr const char* kDescription =
-      "Point mass on one translational axis; positive direction is up when gravity is on.\n"
-      "  m dv/dt = f - m g      f: sum of forces from the net at port p\n"
-      "  dx/dt = v";
+      Axis::kHasGravity
+          ? "Point mass on one translational axis; positive direction is up when gravity is on.\n"
+            "  m dv/dt = f - m g      f: sum of forces from the net at port p\n"
+            "  dx/dt = v"
+          : "Rotating inertia.\n"
+            "  J dw/dt = torque      torque: sum of torques from the net at port p\n"
+            "  dphi/dt = w";
 
-  explicit Mass(Builder& b) {
-    mass_ = b.real("mass", "kg", std::nullopt, Bounds::positive(), "mass");
-    const bool gravity = b.boolean("gravity", false, "weight m g acts along -x");
-    weight_ = gravity ? mass_ * kStandardGravity : 0.0;
-    const double x0 = b.real("x0", "m", 0.0, Bounds::any(), "initial position");
-    const double v0 = b.real("v0", "m/s", 0.0, Bounds::any(), "initial velocity");
-    port_ = b.port("p", Domain::kTranslational, "flange");
+  explicit Inertia(Builder& b) {
+    inertia_ = b.real(Axis::kInertia, Axis::kInertiaUnit, std::nullopt, Bounds::positive(),
+                      Axis::kInertia);
+    if constexpr (Axis::kHasGravity) {
+      const bool gravity = b.boolean("gravity", false, "weight m g acts along -x");
+      weight_ = gravity ? inertia_ * kStandardGravity : 0.0;
+    }
+    const double x0 = b.real(std::string(Axis::kPosition) + "0", Axis::kPositionUnit, 0.0,
+                             Bounds::any(), "initial position");
+    const double v0 = b.real(std::string(Axis::kVelocity) + "0", Axis::kVelocityUnit, 0.0,
+                             Bounds::any(), "initial velocity");
+    port_ = b.port("p", Axis::kDomain, "flange");
     b.uses_across_derivative(port_);
     b.across_start(port_, v0);
-    position_ = b.differential("x", "m", x0, 0.1, "position");
-    acceleration_ = b.observable("a", "m/s^2", "acceleration");
-    velocity_ = b.observable("v", "m/s", "velocity");
+    position_ = b.differential(Axis::kPosition, Axis::kPositionUnit, x0, Axis::kPositionNominal,
+                               "position");
+    acceleration_ = b.observable(Axis::kAcceleration, Axis::kAccelerationUnit, "acceleration");
+    velocity_ = b.observable(Axis::kVelocity, Axis::kVelocityUnit, "velocity");
   }
 
   template <class S>
   void residual(Equations<S>& x) const {
     const S& v = x.across(port_);
-    x.add_through(port_, mass_ * x.across_derivative(port_) + weight_);
+    x.add_through(port_, inertia_ * x.across_derivative(port_) + weight_);
     x.set_residual(position_, x.derivative(position_) - v);
     x.observe(acceleration_, x.across_derivative(port_));
     x.observe(velocity_, v);
   }
 
  private:
-  double mass_ = 0.0;
+  double inertia_ = 0.0;
   double weight_ = 0.0;
   PortId port_;
   VarId position_;
@@ -45,4 +58,5 @@ class Mass final : public ComponentBase<Mass> {
 
 }  // namespace hpsim
 
-HPSIM_REGISTER_COMPONENT(hpsim::Mass, "translational.mass")
+HPSIM_REGISTER_COMPONENT(hpsim::Inertia<hpsim::TranslationalAxis>, "translational.mass")
+HPSIM_REGISTER_COMPONENT(hpsim::Inertia<hpsim::RotationalAxis>, "rotational.inertia")
