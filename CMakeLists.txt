@@ -28,24 +28,48 @@ file(GLOB HPSIM_SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
 file(GLOB_RECURSE HPSIM_COMPONENT_SOURCES CONFIGURE_DEPENDS components/*.cpp)
 add_library(hpsim_core SHARED ${HPSIM_FRAMEWORK_SOURCES} ${HPSIM_SOLVER_SOURCES}
                               ${HPSIM_COMPONENT_SOURCES})
-set_target_properties(hpsim_core PROPERTIES OUTPUT_NAME hpsim
+include(GNUInstallDirs)
+set_target_properties(hpsim_core PROPERTIES OUTPUT_NAME hpsim EXPORT_NAME hpsim
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-target_include_directories(hpsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>)
+target_include_directories(hpsim_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hpsim>)
+add_library(hpsim::hpsim ALIAS hpsim_core)
 target_compile_options(hpsim_core PRIVATE ${HPSIM_WARNINGS})
 target_link_libraries(hpsim_core
   PUBLIC fmt::fmt Eigen3::Eigen
-  PRIVATE yaml-cpp SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
+  PRIVATE yaml-cpp ${CMAKE_DL_LIBS} SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
           SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense SUNDIALS::sunlinsolklu
           SUNDIALS::sunlinsoldense)
 
 add_executable(hpsim_cli cli/main.cpp)
 set_target_properties(hpsim_cli PROPERTIES OUTPUT_NAME hpsim
-                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_options(hpsim_cli PRIVATE ${HPSIM_WARNINGS})
 target_link_libraries(hpsim_cli PRIVATE hpsim_core)
 if(TARGET CLI11::CLI11)
   target_link_libraries(hpsim_cli PRIVATE CLI11::CLI11)
 endif()
+
+# Installation: the library, its public headers, the CLI and a CMake package, so an
+# out-of-tree project does find_package(hpsim) and links hpsim::hpsim.
+include(CMakePackageConfigHelpers)
+install(TARGETS hpsim_core EXPORT hpsimTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS hpsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY framework solvers components DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT hpsimTargets NAMESPACE hpsim::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
+configure_package_config_file(cmake/hpsimConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/hpsimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/hpsimConfig.cmake ${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
 
 if(HPSIM_BUILD_TESTS)
   enable_testing()

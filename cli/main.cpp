@@ -10,6 +10,7 @@
 #include "framework/damper_loop.hpp"
 #include "framework/describe.hpp"
 #include "framework/netlist.hpp"
+#include "framework/plugin.hpp"
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
@@ -106,7 +107,9 @@ int command_loop(const std::string& csv_path, const std::string& period_text,
 int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
-    std::cout << fmt::format("{:<34} {}\n", type->name, description.substr(0, description.find('\n')));
+    const std::string origin = type->origin == "built-in" ? "" : "  [" + type->origin + "]";
+    std::cout << fmt::format("{:<34} {}{}\n", type->name,
+                             description.substr(0, description.find('\n')), origin);
   }
   return 0;
 }
@@ -139,8 +142,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string model_path, output_path, t_end, type_name;
-  std::vector<std::string> settings;
+  std::vector<std::string> settings, plugins;
   bool quiet = false, all = false, markdown = false;
+  const auto add_plugin_option = [&](CLI::App* command) {
+    command->add_option("--plugin", plugins, "load a component plugin (.so); repeatable");
+  };
 
   CLI::App* run = app.add_subcommand("run", "simulate a netlist and write its outputs to CSV");
   run->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
@@ -148,17 +154,21 @@ int main(int argc, char** argv) {
   run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
   run->add_flag("-q,--quiet", quiet, "print nothing on success");
+  add_plugin_option(run);
 
   CLI::App* check = app.add_subcommand("check", "load and validate a netlist, print its size");
   check->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  add_plugin_option(check);
 
   CLI::App* list = app.add_subcommand("list", "list the component types");
+  add_plugin_option(list);
 
   CLI::App* describe = app.add_subcommand("describe", "ports, parameters and equations of a type");
   describe->add_option("type", type_name, "component type, e.g. hydraulic.volume");
   describe->add_flag("--all", all, "every type");
   describe->add_flag("--markdown", markdown, "Markdown, as in docs/components.md");
+  add_plugin_option(describe);
 
   std::string csv_path, period = "", at_velocity = "0.34 m/s";
   std::string displacement_column = "displacement", velocity_column = "velocity",
@@ -194,6 +204,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
     if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);

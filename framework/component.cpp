@@ -308,6 +308,11 @@ bool valid_type_name(std::string_view name) {
 }
 
 void Registry::add(ComponentType type) {
+  if (loading_plugin_) {
+    type.origin = origin_;
+    pending_.push_back(std::move(type));
+    return;
+  }
   if (!valid_type_name(type.name)) {
     throw std::invalid_argument(
         fmt::format("component type name '{}' is not of the form domain.snake_case", type.name));
@@ -318,6 +323,41 @@ void Registry::add(ComponentType type) {
   }
   type.origin = origin_;
   types_.push_back(std::make_unique<ComponentType>(std::move(type)));
+}
+
+void Registry::begin_plugin(std::string origin) {
+  origin_ = std::move(origin);
+  loading_plugin_ = true;
+  pending_.clear();
+}
+
+std::vector<std::string> Registry::end_plugin(bool accept) {
+  loading_plugin_ = false;
+  std::vector<ComponentType> pending = std::move(pending_);
+  pending_.clear();
+  std::vector<std::string> problems;
+  if (accept) {
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      const ComponentType& type = pending[i];
+      if (!valid_type_name(type.name)) {
+        problems.push_back(fmt::format("type name '{}' is not of the form domain.snake_case",
+                                       type.name));
+      } else if (const ComponentType* existing = find(type.name)) {
+        problems.push_back(fmt::format("type '{}' is already registered by {}", type.name,
+                                       existing->origin));
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if (pending[j].name == type.name) {
+          problems.push_back(fmt::format("type '{}' is registered twice", type.name));
+        }
+      }
+    }
+    if (problems.empty()) {
+      for (ComponentType& type : pending) types_.push_back(std::make_unique<ComponentType>(std::move(type)));
+    }
+  }
+  origin_ = "built-in";
+  return problems;
 }
 
 const ComponentType* Registry::find(std::string_view name) const {

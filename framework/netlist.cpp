@@ -13,6 +13,7 @@
 
 #include "framework/describe.hpp"
 #include "framework/expression.hpp"
+#include "framework/plugin.hpp"
 #include "framework/units.hpp"
 
 namespace hpsim {
@@ -39,9 +40,9 @@ std::string Model::port_name(const PortRef& ref) const {
 
 namespace {
 
-const std::set<std::string> kTopLevelKeys = {"model",      "description", "include_parameters",
-                                             "parameters", "fluid",       "components",
-                                             "connections", "outputs",    "simulation"};
+const std::set<std::string> kTopLevelKeys = {
+    "model",  "description", "plugins",     "include_parameters", "parameters",
+    "fluid",  "components",  "connections", "outputs",            "simulation"};
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -145,6 +146,7 @@ class Loader {
   friend class NetlistParameterReader;
 
   void check_map_keys(const YAML::Node& map, const std::string& what);
+  void load_plugins(const YAML::Node& node);
   void include_parameters(const YAML::Node& node);
   void load_parameters(const YAML::Node& node);
   void apply_parameter_overrides();
@@ -390,8 +392,8 @@ Model Loader::load(const YAML::Node& root) {
     if (kTopLevelKeys.count(key) == 0) {
       fail(it->first,
            fmt::format("unknown top-level key '{}' (expected one of: model, description, "
-                       "include_parameters, parameters, fluid, components, connections, "
-                       "outputs, simulation)",
+                       "plugins, include_parameters, parameters, fluid, components, "
+                       "connections, outputs, simulation)",
                        key));
     }
   }
@@ -399,6 +401,7 @@ Model Loader::load(const YAML::Node& root) {
   model.file = file_;
   model.name = root["model"] ? root["model"].as<std::string>()
                              : std::filesystem::path(file_).stem().string();
+  load_plugins(root["plugins"]);
   include_parameters(root["include_parameters"]);
   load_parameters(root["parameters"]);
   load_fluid(root["fluid"], model);
@@ -409,6 +412,21 @@ Model Loader::load(const YAML::Node& root) {
   load_outputs(root["outputs"], model);
   load_simulation(root["simulation"], model);
   return model;
+}
+
+void Loader::load_plugins(const YAML::Node& node) {
+  if (!node) return;
+  if (!node.IsSequence()) fail(node, "'plugins:' must be a list of shared-library paths");
+  for (const YAML::Node& entry : node) {
+    if (!entry.IsScalar()) fail(entry, "'plugins:' entries must be file paths");
+    std::filesystem::path path = entry.Scalar();
+    if (path.is_relative()) path = std::filesystem::path(file_).parent_path() / path;
+    try {
+      load_plugin(path.string());
+    } catch (const PluginError& error) {
+      fail(entry, error.what());
+    }
+  }
 }
 
 void Loader::include_parameters(const YAML::Node& node) {

@@ -27,11 +27,19 @@ class Registry {
   const ComponentType* find(std::string_view name) const;
   // All types sorted by name.
   std::vector<const ComponentType*> all() const;
-  // The origin recorded for types added from now on (set while loading a plugin).
+  // The origin recorded for types added from now on.
   void set_origin(std::string origin) { origin_ = std::move(origin); }
+
+  // While a plugin loads, its registrations are held back (a static initializer must
+  // not throw) until end_plugin() accepts them all or none. Returns the problems found:
+  // malformed or duplicate names.
+  void begin_plugin(std::string origin);
+  std::vector<std::string> end_plugin(bool accept);
 
  private:
   std::vector<std::unique_ptr<ComponentType>> types_;
+  std::vector<ComponentType> pending_;
+  bool loading_plugin_ = false;
   std::string origin_ = "built-in";
 };
 

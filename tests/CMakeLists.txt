@@ -4,9 +4,28 @@ include(GoogleTest)
 file(GLOB HPSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(hpsim_tests ${HPSIM_TEST_SOURCES})
 target_compile_options(hpsim_tests PRIVATE ${HPSIM_WARNINGS})
+# Test plugins: one good, and one for each way a plugin can be rejected.
+foreach(plugin gain duplicate unmarked wrong_abi)
+  add_library(hpsim_test_${plugin}_plugin MODULE plugins/${plugin}_plugin.cpp)
+  target_link_libraries(hpsim_test_${plugin}_plugin PRIVATE hpsim_core)
+  target_compile_options(hpsim_test_${plugin}_plugin PRIVATE ${HPSIM_WARNINGS})
+  add_dependencies(hpsim_tests hpsim_test_${plugin}_plugin)
+endforeach()
+
 target_compile_definitions(hpsim_tests PRIVATE
   HPSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  HPSIM_CLI_PATH="$<TARGET_FILE:hpsim_cli>")
+  HPSIM_CLI_PATH="$<TARGET_FILE:hpsim_cli>"
+  HPSIM_GAIN_PLUGIN="$<TARGET_FILE:hpsim_test_gain_plugin>"
+  HPSIM_DUPLICATE_PLUGIN="$<TARGET_FILE:hpsim_test_duplicate_plugin>"
+  HPSIM_UNMARKED_PLUGIN="$<TARGET_FILE:hpsim_test_unmarked_plugin>"
+  HPSIM_WRONG_ABI_PLUGIN="$<TARGET_FILE:hpsim_test_wrong_abi_plugin>")
 target_link_libraries(hpsim_tests PRIVATE hpsim_core yaml-cpp GTest::gtest GTest::gtest_main)
 add_dependencies(hpsim_tests hpsim_cli)
 gtest_discover_tests(hpsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
+# The out-of-tree example built and run against an installed hpsim (a temporary prefix).
+add_test(NAME ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_custom_component.sh
+                 ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/examples/custom_component)
+set_tests_properties(ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
+                     PROPERTIES TIMEOUT 600)

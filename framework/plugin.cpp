@@ -1,0 +1,73 @@
+#include "framework/plugin.hpp"
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+namespace {
+std::map<std::string, std::vector<std::string>>& loaded_plugins() {
+  static std::map<std::string, std::vector<std::string>> plugins;
+  return plugins;
+}
+}  // namespace
+
+std::vector<std::string> load_plugin(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw PluginError(fmt::format("plugin '{}': no such file", path));
+  }
+  const std::string canonical = std::filesystem::canonical(path).string();
+  if (auto found = loaded_plugins().find(canonical); found != loaded_plugins().end()) {
+    return found->second;
+  }
+  Registry& registry = Registry::instance();
+  registry.begin_plugin(path);
+  void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    registry.end_plugin(false);
+    throw PluginError(fmt::format("plugin '{}': cannot load: {}", path, dlerror()));
+  }
+  using AbiFunction = int (*)();
+  const auto abi = reinterpret_cast<AbiFunction>(dlsym(handle, "hpsim_plugin_abi_version"));
+  if (abi == nullptr) {
+    registry.end_plugin(false);
+    dlclose(handle);
+    throw PluginError(fmt::format(
+        "plugin '{}': not an hpsim plugin (no HPSIM_PLUGIN(...) in its sources)", path));
+  }
+  if (abi() != HPSIM_PLUGIN_ABI_VERSION) {
+    const int version = abi();
+    registry.end_plugin(false);
+    dlclose(handle);
+    throw PluginError(fmt::format(
+        "plugin '{}': built for component ABI {}, this hpsim has ABI {}: rebuild it against "
+        "this hpsim",
+        path, version, HPSIM_PLUGIN_ABI_VERSION));
+  }
+  const std::size_t before = registry.all().size();
+  const std::vector<std::string> problems = registry.end_plugin(true);
+  if (!problems.empty()) {
+    dlclose(handle);
+    std::string text;
+    for (const std::string& problem : problems) text += "\n  " + problem;
+    throw PluginError(fmt::format("plugin '{}': rejected:{}", path, text));
+  }
+  std::vector<std::string> names;
+  for (const ComponentType* type : registry.all()) {
+    if (type->origin == path) names.push_back(type->name);
+  }
+  if (registry.all().size() == before) {
+    throw PluginError(fmt::format("plugin '{}': registers no component types", path));
+  }
+  // The library stays loaded: its code backs the registered types until exit.
+  loaded_plugins()[canonical] = names;
+  return names;
+}
+
+}  // namespace hpsim
