@@ -154,6 +154,7 @@ struct Declaration {
   std::vector<ModeSpec> modes;
   std::vector<std::string> zero_crossings;
   SamplePeriod sample;
+  bool time_events = false;  // next_time_event() may return a finite time
   // Pairs of ports that are one node inside the component (a chamber's many ports).
   std::vector<std::pair<int, int>> internal_connections;
 
@@ -210,6 +211,8 @@ class Builder {
   ModeId mode(const std::string& name, double initial, const std::string& description);
   ZeroCrossingId zero_crossing(const std::string& name);
   void sample_period(double period, double offset = 0.0);
+  // Declares that next_time_event() reports discontinuities in time (steps, tables).
+  void time_events() { declaration_.time_events = true; }
 
   // A check across parameters ("cracking below saturation pressure"); throws a
   // located error naming `parameter` when `condition` is false.
@@ -338,7 +341,8 @@ class Component {
   // Called at each sample hit of the declared sample period.
   virtual void on_sample(const LocalState& /*x*/, Modes& /*modes*/) const {}
   // The first time after `t` at which the component's equations jump (a step input,
-  // a table breakpoint); the solver stops and restarts there.
+  // a table breakpoint); the solver stops and restarts there. Only called for
+  // components that declared Builder::time_events().
   virtual double next_time_event(double /*t*/) const { return kInfinity; }
 
   const Declaration& declaration() const { return declaration_; }

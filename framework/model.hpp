@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "framework/component.hpp"
@@ -80,9 +81,13 @@ struct Model {
   std::vector<Output> outputs;
   SimulationSettings settings;
 
+  // Index of the component called `name`, or -1.
   int find_component(const std::string& name) const;
   // "body.p" for diagnostics.
   std::string port_name(const PortRef& ref) const;
+
+ private:
+  mutable std::unordered_map<std::string, int> component_index_;  // rebuilt when stale
 };
 
 }  // namespace hpsim

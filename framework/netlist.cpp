@@ -27,10 +27,14 @@ ModelError::ModelError(const SourceLocation& where, const std::string& message)
     : std::runtime_error(where.to_string() + ": " + message), where_(where), message_(message) {}
 
 int Model::find_component(const std::string& name) const {
-  for (std::size_t i = 0; i < components.size(); ++i) {
-    if (components[i].name == name) return static_cast<int>(i);
+  if (component_index_.size() != components.size()) {
+    component_index_.clear();
+    for (std::size_t i = 0; i < components.size(); ++i) {
+      component_index_.emplace(components[i].name, static_cast<int>(i));
+    }
   }
-  return -1;
+  const auto found = component_index_.find(name);
+  return found == component_index_.end() ? -1 : found->second;
 }
 
 std::string Model::port_name(const PortRef& ref) const {

@@ -71,20 +71,17 @@ void System::build_nets() {
     const NetInfo& net = nets_[n];
     const DomainInfo& info = domain_info(net.domain);
     std::optional<double> start;
-    std::string start_port;
+    PortRef start_port;
     bool start_imposed = false;
     double nominal = 0.0;
     bool derivative_used = false;
     bool imposed = false;
-    std::string port_list;
     for (const PortRef& ref : net.ports) {
       const PortSpec& spec = components[ref.component].component->declaration().ports[ref.port];
-      const std::string name = model_.port_name(ref);
-      port_list += (port_list.empty() ? "" : ", ") + name;
       // An imposer's start is the imposed value: it wins over the others' guesses.
       if (spec.start && spec.imposes_across) {
         start = spec.start;
-        start_port = name;
+        start_port = ref;
         start_imposed = true;
       } else if (spec.start && !start_imposed) {
         if (start && std::fabs(*start - *spec.start) > 1e-12 * std::max(1.0, std::fabs(*start))) {
@@ -94,10 +91,11 @@ void System::build_nets() {
           throw ModelError(where, fmt::format("conflicting start {} on one net: {:g} {} from '{}' "
                                               "and {:g} {} from '{}'",
                                               info.across_name, *start, info.across_unit,
-                                              start_port, *spec.start, info.across_unit, name));
+                                              model_.port_name(start_port), *spec.start,
+                                              info.across_unit, model_.port_name(ref)));
         }
         start = spec.start;
-        start_port = name;
+        start_port = ref;
       }
       nominal = std::max(nominal, spec.nominal);
       derivative_used = derivative_used || spec.derivative_used;
@@ -106,9 +104,28 @@ void System::build_nets() {
     start_y_.push_back(start.value_or(info.across_start));
     nominal_.push_back(nominal > 0.0 ? nominal : info.across_nominal);
     differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
-    variable_names_.push_back(fmt::format("{} at {}", info.across_name, port_list));
-    variable_owners_.emplace_back();
+    variable_slot_.push_back(-1);
   }
+}
+
+std::string System::variable_name(int index) const {
+  const int slot_index = variable_slot_.at(index);
+  if (slot_index < 0) {
+    std::string ports;
+    for (const PortRef& ref : nets_[index].ports) {
+      ports += (ports.empty() ? "" : ", ") + model_.port_name(ref);
+    }
+    return fmt::format("{} at {}", domain_info(nets_[index].domain).across_name, ports);
+  }
+  const Slot& slot = slots_[slot_index];
+  const int local = index - slot.global_var[slot.layout.num_port_vars];
+  return slot.instance->name + "." +
+         slot.instance->component->declaration().variables[local].name;
+}
+
+std::string System::variable_owner(int index) const {
+  const int slot_index = variable_slot_.at(index);
+  return slot_index < 0 ? std::string() : slots_[slot_index].instance->name;
 }
 
 void System::remove_empty_nets() {
@@ -142,19 +159,20 @@ void System::build_slots() {
     slot.port_net = port_nets_[c];
     slot.layout.port_var.assign(declaration.ports.size(), -1);
     slot.layout.port_row.assign(declaration.ports.size(), -1);
-    std::map<int, int> var_of_net;
-    std::map<int, int> row_of_net;
+    // A component has a handful of ports: a linear search for repeated nets is cheapest.
+    auto slot_of = [](std::vector<int>& nets, int net) {
+      const auto found = std::find(nets.begin(), nets.end(), net);
+      if (found != nets.end()) return static_cast<int>(found - nets.begin());
+      nets.push_back(net);
+      return static_cast<int>(nets.size()) - 1;
+    };
     std::vector<int> row_nets;
     for (std::size_t p = 0; p < declaration.ports.size(); ++p) {
       const int net = slot.port_net[p];
       if (net < 0) continue;
-      auto [var, new_var] = var_of_net.emplace(net, static_cast<int>(slot.global_var.size()));
-      if (new_var) slot.global_var.push_back(net);
-      slot.layout.port_var[p] = var->second;
+      slot.layout.port_var[p] = slot_of(slot.global_var, net);
       if (declaration.ports[p].direction == PortDirection::kInput) continue;
-      auto [row, new_row] = row_of_net.emplace(net, static_cast<int>(row_nets.size()));
-      if (new_row) row_nets.push_back(net);
-      slot.layout.port_row[p] = row->second;
+      slot.layout.port_row[p] = slot_of(row_nets, net);
     }
     slot.layout.num_port_vars = static_cast<int>(slot.global_var.size());
     slot.layout.num_port_rows = static_cast<int>(row_nets.size());
@@ -167,9 +185,19 @@ void System::build_slots() {
       start_y_.push_back(variable.start);
       nominal_.push_back(variable.nominal > 0.0 ? variable.nominal : 1.0);
       differential_.push_back(variable.differential ? 1.0 : 0.0);
-      variable_names_.push_back(instance.name + "." + variable.name);
-      variable_owners_.push_back(instance.name);
+      variable_slot_.push_back(static_cast<int>(c));
     }
+    slot.direct_layout = slot.layout;
+    for (std::size_t p = 0; p < declaration.ports.size(); ++p) {
+      const int var = slot.layout.port_var[p];
+      const int row = slot.layout.port_row[p];
+      slot.direct_layout.port_var[p] = var >= 0 ? slot.global_var[var] : -1;
+      slot.direct_layout.port_row[p] = row >= 0 ? slot.global_row[row] : -1;
+    }
+    const bool has_internal = slot.layout.num_internal > 0;
+    slot.direct_layout.num_port_vars = has_internal ? slot.global_var[slot.layout.num_port_vars] : 0;
+    slot.direct_layout.num_port_rows = has_internal ? slot.global_row[slot.layout.num_port_rows] : 0;
+    if (declaration.time_events) timed_components_.push_back(static_cast<int>(c));
     slot.mode_offset = static_cast<int>(modes_.size());
     for (const ModeSpec& mode : declaration.modes) modes_.push_back(mode.initial);
     slot.zero_crossing_offset = num_zero_crossings_;
@@ -185,10 +213,19 @@ void System::build_slots() {
     max_observables = std::max(max_observables, declaration.observables.size());
     slots_.push_back(std::move(slot));
   }
+  output_unknown_.assign(model_.outputs.size(), -1);
   for (std::size_t o = 0; o < model_.outputs.size(); ++o) {
     const Output& output = model_.outputs[o];
+    const Slot& slot = slots_[output.component];
     if (output.source == OutputSource::kObservable) {
+      if (outputs_by_component_[output.component].empty()) {
+        observed_components_.push_back(output.component);
+      }
       outputs_by_component_[output.component].push_back(static_cast<int>(o));
+    } else if (output.source == OutputSource::kAcross) {
+      output_unknown_[o] = slot.port_net[output.index];
+    } else {
+      output_unknown_[o] = slot.global_var[slot.layout.num_port_vars + output.index];
     }
   }
   start_yp_.assign(start_y_.size(), 0.0);
@@ -249,6 +286,20 @@ LocalState System::local_state(const Slot& slot, double t) {
 }
 
 bool System::residual(double t, const double* y, const double* yp, double* r) {
+  const std::size_t n = start_y_.size();
+  std::fill(r, r + n, 0.0);
+  for (const Slot& slot : slots_) {
+    Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
+                                nullptr);
+    slot.instance->component->evaluate(equations);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(r[i])) return residual_checked(t, y, yp, r);
+  }
+  return true;
+}
+
+bool System::residual_checked(double t, const double* y, const double* yp, double* r) {
   std::fill(r, r + start_y_.size(), 0.0);
   bool finite = true;
   for (const Slot& slot : slots_) {
@@ -264,8 +315,8 @@ bool System::residual(double t, const double* y, const double* yp, double* r) {
           const int row = slot.global_row[i];
           first_non_finite_ = NonFiniteResidual{
               t, slot.instance->name,
-              row < num_nets() ? "balance of " + variable_names_[row]
-                               : "equation of " + variable_names_[row]};
+              row < num_nets() ? "balance of " + variable_name(row)
+                               : "equation of " + variable_name(row)};
         }
         finite = false;
       }
@@ -363,27 +414,21 @@ void System::run_samples(const SampleGroup& group, double t, const double* y, co
 
 double System::next_time_event(double t) const {
   double next = kInfinity;
-  for (const Slot& slot : slots_) next = std::min(next, slot.instance->component->next_time_event(t));
+  for (int c : timed_components_) next = std::min(next, slots_[c].instance->component->next_time_event(t));
   return next;
 }
 
 void System::outputs(double t, const double* y, const double* yp, double* values) {
-  for (std::size_t o = 0; o < model_.outputs.size(); ++o) {
-    const Output& output = model_.outputs[o];
-    const Slot& slot = slots_[output.component];
-    if (output.source == OutputSource::kAcross) {
-      const int net = slot.port_net[output.index];
-      values[o] = net >= 0 ? y[net] : std::nan("");
-    } else if (output.source == OutputSource::kVariable) {
-      values[o] = y[slot.global_var[slot.layout.num_port_vars + output.index]];
+  for (std::size_t o = 0; o < output_unknown_.size(); ++o) {
+    if (model_.outputs[o].source != OutputSource::kObservable) {
+      values[o] = output_unknown_[o] >= 0 ? y[output_unknown_[o]] : std::nan("");
     }
   }
-  for (std::size_t c = 0; c < slots_.size(); ++c) {
-    if (outputs_by_component_[c].empty()) continue;
+  for (int c : observed_components_) {
     const Slot& slot = slots_[c];
-    gather(slot, y, yp);
-    std::fill(local_r_.begin(), local_r_.end(), 0.0);
     std::fill(local_observed_.begin(), local_observed_.end(), std::nan(""));
+    std::fill(local_r_.begin(), local_r_.end(), 0.0);
+    gather(slot, y, yp);
     Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                                 modes_.data() + slot.mode_offset, local_observed_.data());
     slot.instance->component->evaluate(equations);

@@ -38,12 +38,15 @@ class System {
   const std::vector<double>& differential() const { return differential_; }
   const std::vector<double>& nominal() const { return nominal_; }
   // "pressure at [v1.a, o1.b]" or "body.x"; the component that owns it ("" for a net).
-  const std::string& variable_name(int index) const { return variable_names_[index]; }
-  const std::string& variable_owner(int index) const { return variable_owners_[index]; }
+  std::string variable_name(int index) const;
+  std::string variable_owner(int index) const;
 
   // Residual at (t, y, y'). Returns false if a component produced a non-finite value;
   // first_non_finite() then says which.
   bool residual(double t, const double* y, const double* yp, double* r);
+  // The residual component by component through local buffers, recording the first
+  // non-finite value: the slow path that names the culprit.
+  bool residual_checked(double t, const double* y, const double* yp, double* r);
   // CSC values of dF/dy + cj dF/dy' in the pattern below.
   void jacobian(double t, const double* y, const double* yp, double cj, double* values);
   const std::vector<std::int64_t>& column_starts() const { return column_starts_; }
@@ -78,6 +81,9 @@ class System {
   struct Slot {
     const ComponentInstance* instance = nullptr;
     LocalLayout layout;
+    // The same ports and variables addressed by global index: the residual evaluates
+    // straight into the global vectors (a component's internal unknowns are consecutive).
+    LocalLayout direct_layout;
     std::vector<int> global_var;  // local variable -> global unknown
     std::vector<int> global_row;  // local row -> global row
     std::vector<int> port_net;    // port -> net index (-1: unconnected optional input)
@@ -106,12 +112,15 @@ class System {
   std::vector<std::vector<int>> port_nets_;  // [component][port] -> net
   std::vector<Slot> slots_;
   std::vector<double> start_y_, start_yp_, differential_, nominal_;
-  std::vector<std::string> variable_names_, variable_owners_;
+  std::vector<int> variable_slot_;  // owning component of each unknown; -1 for a net
   std::vector<std::int64_t> column_starts_, row_indices_;
   std::vector<double> modes_;
   int num_zero_crossings_ = 0;
   std::vector<SampleGroup> sample_groups_;
   std::vector<std::vector<int>> outputs_by_component_;
+  std::vector<int> observed_components_;  // components with observable outputs
+  std::vector<int> output_unknown_;       // unknown of each across/variable output, or -1
+  std::vector<int> timed_components_;     // components that declared time events
   std::optional<NonFiniteResidual> first_non_finite_;
 
   // Scratch for local evaluation, sized for the largest component.

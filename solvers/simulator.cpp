@@ -356,7 +356,7 @@ class Integrator {
         text += "\n  largest weighted local errors:";
         for (int k = 0; k < shown && weighted(order[k]) > 0; ++k) {
           const int i = order[k];
-          const std::string& owner = system_.variable_owner(i);
+          const std::string owner = system_.variable_owner(i);
           text += fmt::format("\n    {:.3g}  {}{} = {:.6g}", weighted(i), system_.variable_name(i),
                               owner.empty() ? "" : " (component '" + owner + "')",
                               N_VGetArrayPointer(y_)[i]);

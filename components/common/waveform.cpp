@@ -8,6 +8,7 @@ namespace hpsim {
 
 Waveform::Waveform(Builder& builder, Kind kind, const std::string& unit, bool smooth_step)
     : kind_(kind) {
+  if (kind != Kind::kSine) builder.time_events();
   switch (kind) {
     case Kind::kSine:
       amplitude_ = builder.real("amplitude", unit, std::nullopt, Bounds::any(), "amplitude");
