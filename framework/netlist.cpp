@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <numeric>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -97,6 +99,25 @@ std::vector<std::string> referenced_parameters(const std::string& text) {
 
 class Loader;
 
+// The names a netlist file resolves, and what a subsystem file shows the file that
+// instantiates it: its ports and its named outputs.
+struct Scope {
+  std::map<std::string, int> components;                     // local name -> model index
+  std::map<std::string, std::unique_ptr<Scope>> subsystems;  // instance name -> its scope
+  std::map<std::string, std::vector<PortRef>> ports;         // a subsystem's external ports
+  std::map<std::string, Output> outputs;                     // a subsystem's named outputs
+  std::string file;
+};
+
+// Shared by the loaders of a model and of all its subsystem files.
+struct LoadContext {
+  const LoadOptions& options;
+  Model& model;
+  std::map<std::string, ValueSource> component_overrides;  // qualified "a.b.mass" -> text
+  std::set<std::string> consumed_overrides;
+  std::vector<std::string> file_stack;  // subsystem files being loaded, to catch cycles
+};
+
 class ModelParameters {
  public:
   struct Entry {
@@ -107,10 +128,18 @@ class ModelParameters {
 
   explicit ModelParameters(Loader& loader) : loader_(loader) {}
   void add(const std::string& name, ValueSource source) {
+    if (entries_.count(name) == 0) declared_.push_back(name);
     entries_[name] = Entry{std::move(source), std::nullopt, false};
-    declared_.push_back(name);
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
+  const std::vector<std::string>& names() const { return declared_; }
+  // A value given from outside the file (a subsystem instance's parameter).
+  void set_value(const std::string& name, const Quantity& value, const SourceLocation& where) {
+    Entry& target = entries_.at(name);
+    target.value = value;
+    target.source.where = where;
+    target.source.text = "(given by the instance)";
+  }
   Entry& entry(const std::string& name) { return entries_.at(name); }
   std::optional<Quantity> get(std::string_view name);
   // Evaluates every parameter, so that an error in one no component uses (or in its
@@ -129,13 +158,23 @@ class ModelParameters {
 
 class Loader {
  public:
-  Loader(std::string file, const std::string& text, const LoadOptions& options)
-      : file_(std::move(file)), options_(options), parameters_(*this) {
+  Loader(std::string file, const std::string& text, LoadContext& context, std::string prefix)
+      : file_(std::move(file)), options_(context.options), context_(context),
+        prefix_(std::move(prefix)), parameters_(*this) {
     std::istringstream lines(text);
     for (std::string line; std::getline(lines, line);) lines_.push_back(line);
+    scope_.file = file_;
   }
 
-  Model load(const YAML::Node& root);
+  // The top-level netlist: fills the context's model.
+  void load(const YAML::Node& root);
+  // A subsystem file, with the parameter values its instance gives (evaluated in the
+  // instantiating file) located at `instance`.
+  void load_subsystem(const YAML::Node& root,
+                      const std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>>&
+                          instance_values,
+                      const SourceLocation& instance);
+  Scope take_scope() { return std::move(scope_); }
   Quantity evaluate(const ValueSource& source, const std::string& context);
   SourceLocation where(const YAML::Node& node) const { return location_of(file_, node); }
   // A scalar's text and the location of its first character: inside the quotes of a
@@ -155,21 +194,34 @@ class Loader {
   void load_parameters(const YAML::Node& node);
   void apply_parameter_overrides();
   void load_fluid(const YAML::Node& node, Model& model);
+  void load_body(const YAML::Node& root);
   void load_components(const YAML::Node& node, Model& model);
+  void instantiate_subsystem(const std::string& name, const YAML::Node& key,
+                             const YAML::Node& entry);
+  void load_ports(const YAML::Node& node);
+  void merge_nets_across_files(Model& model);
+  void check_overrides_consumed(const Model& model);
+  Output component_output(const std::string& name, int component, const std::string& item,
+                          const YAML::Node& target) const;
+  Output resolve_output(const std::string& name, const YAML::Node& target) const;
   // "" or a note naming the keys of a component's entry that its type does not declare.
   std::string unknown_parameters_note(const YAML::Node& entry, const ComponentType& type);
   void load_connections(const YAML::Node& node, Model& model);
   void check_signal_inputs(const Model& model);
   void load_outputs(const YAML::Node& node, Model& model);
   void load_simulation(const YAML::Node& node, Model& model);
-  PortRef resolve_port(const YAML::Node& node, const Model& model);
+  // The ports a reference names: one component port, or all the ports behind a
+  // subsystem's external port (`direct` is then false).
+  std::vector<PortRef> resolve_ports(const YAML::Node& node, const Model& model, bool& direct);
   double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
 
   std::string file_;
   std::vector<std::string> lines_;  // the netlist text, to see whether a scalar is quoted
   const LoadOptions& options_;
+  LoadContext& context_;
+  std::string prefix_;  // qualifies this file's names: "" or "front_left.damper."
   ModelParameters parameters_;
-  std::map<std::string, ValueSource> component_overrides_;  // "body.mass" -> text
+  Scope scope_;
 };
 
 std::optional<Quantity> ModelParameters::get(std::string_view name) {
@@ -304,8 +356,12 @@ class NetlistParameterReader final : public ParameterReader {
 
  private:
   std::optional<ValueSource> find(const std::string& name) const {
-    auto override_entry = loader_.component_overrides_.find(component_ + "." + name);
-    if (override_entry != loader_.component_overrides_.end()) return override_entry->second;
+    const std::string key = component_ + "." + name;
+    auto override_entry = loader_.context_.component_overrides.find(key);
+    if (override_entry != loader_.context_.component_overrides.end()) {
+      loader_.context_.consumed_overrides.insert(key);
+      return override_entry->second;
+    }
     const YAML::Node node = entry_[name];
     if (!node) return std::nullopt;
     return loader_.value_source(node);
@@ -388,7 +444,7 @@ void Loader::check_map_keys(const YAML::Node& map, const std::string& what) {
   }
 }
 
-Model Loader::load(const YAML::Node& root) {
+void Loader::load(const YAML::Node& root) {
   if (!root.IsMap()) fail(root, "a netlist must be a YAML map with 'components:' and 'connections:'");
   check_map_keys(root, "netlist");
   for (auto it = root.begin(); it != root.end(); ++it) {
@@ -401,21 +457,98 @@ Model Loader::load(const YAML::Node& root) {
                        key));
     }
   }
-  Model model;
+  Model& model = context_.model;
   model.file = file_;
   model.name = root["model"] ? root["model"].as<std::string>()
                              : std::filesystem::path(file_).stem().string();
   load_plugins(root["plugins"]);
   include_parameters(root["include_parameters"]);
   load_parameters(root["parameters"]);
+  apply_parameter_overrides();
+  parameters_.evaluate_all();
   load_fluid(root["fluid"], model);
   if (!root["components"]) fail(root, "the netlist has no 'components:' section");
   load_components(root["components"], model);
   load_connections(root["connections"], model);
+  merge_nets_across_files(model);
+  check_overrides_consumed(model);
   check_signal_inputs(model);
   load_outputs(root["outputs"], model);
   load_simulation(root["simulation"], model);
-  return model;
+}
+
+void Loader::load_subsystem(
+    const YAML::Node& root,
+    const std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>>& instance_values,
+    const SourceLocation& instance) {
+  static const std::set<std::string> kSubsystemKeys = {
+      "subsystem", "description", "plugins",     "include_parameters", "parameters",
+      "ports",     "components",  "connections", "outputs"};
+  if (!root.IsMap()) fail(root, "a subsystem file must be a YAML map with 'ports:' and 'components:'");
+  check_map_keys(root, "subsystem");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (kSubsystemKeys.count(key) == 0) {
+      fail(it->first, fmt::format("unknown key '{}' in a subsystem file (expected one of: "
+                                  "subsystem, description, plugins, include_parameters, "
+                                  "parameters, ports, components, connections, outputs; "
+                                  "fluid and simulation belong to the top-level model)",
+                                  key));
+    }
+  }
+  load_plugins(root["plugins"]);
+  include_parameters(root["include_parameters"]);
+  load_parameters(root["parameters"]);
+  for (const auto& [name, value] : instance_values) {
+    if (!parameters_.contains(name)) {
+      throw ModelError(value.second,
+                       fmt::format("subsystem '{}' has no parameter '{}' (parameters: {})",
+                                   prefix_.substr(0, prefix_.size() - 1), name,
+                                   join(parameters_.names())));
+    }
+    parameters_.set_value(name, value.first, value.second);
+  }
+  for (const std::string& name : parameters_.names()) {
+    if (parameters_.entry(name).source.text == "required" && !parameters_.entry(name).value) {
+      throw ModelError(instance, fmt::format("subsystem '{}' needs parameter '{}' (declared "
+                                             "'required' in {})",
+                                             prefix_.substr(0, prefix_.size() - 1), name, file_));
+    }
+  }
+  parameters_.evaluate_all();
+  if (!root["components"]) fail(root, "the subsystem has no 'components:' section");
+  load_components(root["components"], context_.model);
+  load_connections(root["connections"], context_.model);
+  load_ports(root["ports"]);
+  if (const YAML::Node outputs = root["outputs"]) {
+    if (!outputs.IsMap()) fail(outputs, "a subsystem's 'outputs:' must be a map {name: component.item}");
+    check_map_keys(outputs, "outputs");
+    for (auto it = outputs.begin(); it != outputs.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      scope_.outputs.emplace(name, resolve_output(name, it->second));
+    }
+  }
+}
+
+void Loader::load_ports(const YAML::Node& node) {
+  if (!node) return;
+  if (!node.IsMap()) fail(node, "'ports:' must be a map of name: component.port (or a list of them)");
+  check_map_keys(node, "ports");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    if (!is_identifier(name)) fail(it->first, fmt::format("'{}' is not a valid port name", name));
+    std::vector<PortRef>& refs = scope_.ports[name];
+    std::vector<YAML::Node> targets;
+    if (it->second.IsSequence()) {
+      for (const YAML::Node& target : it->second) targets.push_back(target);
+    } else {
+      targets.push_back(it->second);
+    }
+    for (const YAML::Node& target : targets) {
+      bool direct = true;
+      for (const PortRef& ref : resolve_ports(target, context_.model, direct)) refs.push_back(ref);
+    }
+  }
 }
 
 void Loader::load_plugins(const YAML::Node& node) {
@@ -493,8 +626,6 @@ void Loader::load_parameters(const YAML::Node& node) {
       parameters_.add(name, value_source(it->second));
     }
   }
-  apply_parameter_overrides();
-  parameters_.evaluate_all();
 }
 
 void Loader::apply_parameter_overrides() {
@@ -508,7 +639,7 @@ void Loader::apply_parameter_overrides() {
       }
       parameters_.entry(name).source = ValueSource{text, where, {}, true};
     } else {
-      component_overrides_[name] = ValueSource{text, where, {}, true};
+      context_.component_overrides[name] = ValueSource{text, where, {}, true};
     }
   }
 }
@@ -564,9 +695,15 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     const YAML::Node entry = it->second;
     if (!entry.IsMap()) fail(entry, fmt::format("component '{}' must be a map with a 'type:'", name));
     check_map_keys(entry, fmt::format("component '{}'", name));
+    if (entry["subsystem"]) {
+      instantiate_subsystem(name, it->first, entry);
+      continue;
+    }
     const YAML::Node type_node = entry["type"];
     if (!type_node || !type_node.IsScalar()) {
-      fail(entry, fmt::format("component '{}' has no 'type:' (see `hpsim list`)", name));
+      fail(entry, fmt::format("component '{}' has no 'type:' (see `hpsim list`) nor "
+                              "'subsystem:' (a netlist file)",
+                              name));
     }
     const std::string type_name = type_node.Scalar();
     const ComponentType* type = Registry::instance().find(type_name);
@@ -574,8 +711,9 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
       fail(type_node, fmt::format("component '{}': unknown component type '{}' (see `hpsim list`)",
                                   name, type_name));
     }
-    NetlistParameterReader reader(*this, model, name, type_name, entry);
-    ComponentInstance instance{name, type, nullptr, where(it->first)};
+    const std::string qualified = prefix_ + name;
+    NetlistParameterReader reader(*this, model, qualified, type_name, entry);
+    ComponentInstance instance{qualified, type, nullptr, where(it->first)};
     try {
       instance.component = construct_component(*type, reader);
     } catch (const ModelError& error) {
@@ -595,24 +733,8 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
                                      name, type_name, parameter, join(known)));
       }
     }
+    scope_.components[name] = static_cast<int>(model.components.size());
     model.components.push_back(std::move(instance));
-  }
-  for (const auto& [key, source] : component_overrides_) {
-    const std::string component = key.substr(0, key.find('.'));
-    const std::string parameter = key.substr(key.find('.') + 1);
-    const int index = model.find_component(component);
-    if (index < 0) {
-      throw ModelError(source.where, fmt::format("the model has no component '{}'", component));
-    }
-    const Declaration& declaration = model.components[index].component->declaration();
-    if (declaration.find_parameter(parameter) < 0) {
-      std::vector<std::string> known;
-      for (const auto& spec : declaration.parameters) known.push_back(spec.name);
-      throw ModelError(source.where,
-                       fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})",
-                                   component, model.components[index].type->name, parameter,
-                                   join(known)));
-    }
   }
 }
 
@@ -632,7 +754,92 @@ std::string Loader::unknown_parameters_note(const YAML::Node& entry, const Compo
                      join(known));
 }
 
-PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {
+void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& key,
+                                   const YAML::Node& entry) {
+  const YAML::Node file_node = entry["subsystem"];
+  if (!file_node.IsScalar()) fail(file_node, "'subsystem:' must name a netlist file");
+  if (entry["type"]) fail(entry["type"], fmt::format("'{}' has both 'type:' and 'subsystem:'", name));
+  const std::filesystem::path path = std::filesystem::path(file_).parent_path() / file_node.Scalar();
+  const std::string child_file = path.lexically_normal().string();
+  if (std::find(context_.file_stack.begin(), context_.file_stack.end(), child_file) !=
+      context_.file_stack.end()) {
+    fail(file_node, fmt::format("subsystem '{}' includes itself: {} is already being loaded",
+                                name, child_file));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(file_node, fmt::format("cannot open the subsystem file '{}'", child_file));
+  std::ostringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& error) {
+    throw ModelError(SourceLocation{child_file, error.mark.line + 1, error.mark.column + 1},
+                     fmt::format("malformed YAML: {}\n  in subsystem '{}{}' instantiated at {}",
+                                 error.msg, prefix_, name, where(key).to_string()));
+  }
+  // The instance's parameters are evaluated here, in the instantiating file.
+  std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>> values;
+  for (auto it = entry.begin(); it != entry.end(); ++it) {
+    const std::string parameter = it->first.Scalar();
+    if (parameter == "subsystem") continue;
+    const ValueSource source = value_source(it->second);
+    values.emplace_back(parameter,
+                        std::make_pair(evaluate(source, fmt::format("subsystem '{}': parameter '{}'",
+                                                                    name, parameter)),
+                                       source.where));
+  }
+  const std::string qualified = prefix_ + name;
+  for (const auto& [override_key, source] : context_.component_overrides) {
+    if (override_key.rfind(qualified + ".", 0) != 0) continue;
+    const std::string parameter = override_key.substr(qualified.size() + 1);
+    if (parameter.find('.') != std::string::npos) continue;  // a component inside it
+    values.emplace_back(parameter, std::make_pair(evaluate(source, "--set " + override_key),
+                                                  source.where));
+    context_.consumed_overrides.insert(override_key);
+  }
+  context_.file_stack.push_back(child_file);
+  Loader child(child_file, text.str(), context_, qualified + ".");
+  try {
+    child.load_subsystem(root, values, where(key));
+  } catch (const ModelError& error) {
+    throw ModelError(error.where(), fmt::format("{}\n  in subsystem '{}' ({}) instantiated at {}",
+                                                error.message(), qualified, child_file,
+                                                where(key).to_string()));
+  } catch (const YAML::Exception& error) {
+    throw ModelError(SourceLocation{child_file, error.mark.line + 1, error.mark.column + 1},
+                     fmt::format("unexpected YAML structure: {}\n  in subsystem '{}' instantiated "
+                                 "at {}",
+                                 error.msg, qualified, where(key).to_string()));
+  }
+  context_.file_stack.pop_back();
+  scope_.subsystems[name] = std::make_unique<Scope>(child.take_scope());
+}
+
+void Loader::check_overrides_consumed(const Model& model) {
+  for (const auto& [key, source] : context_.component_overrides) {
+    if (context_.consumed_overrides.count(key) != 0) continue;
+    const std::size_t dot = key.rfind('.');
+    const std::string component = key.substr(0, dot);
+    const std::string parameter = key.substr(dot + 1);
+    const int index = model.find_component(component);
+    if (index < 0) {
+      throw ModelError(source.where, fmt::format("the model has no component '{}' (nor a subsystem of that name)",
+                                                 component));
+    }
+    std::vector<std::string> known;
+    for (const auto& spec : model.components[index].component->declaration().parameters) {
+      known.push_back(spec.name);
+    }
+    throw ModelError(source.where,
+                     fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})",
+                                 component, model.components[index].type->name, parameter,
+                                 join(known)));
+  }
+}
+
+std::vector<PortRef> Loader::resolve_ports(const YAML::Node& node, const Model& model,
+                                           bool& direct) {
   if (!node.IsScalar()) fail(node, "expected a port reference 'component.port'");
   const std::string text = node.Scalar();
   const std::size_t dot = text.find('.');
@@ -641,8 +848,23 @@ PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {
   }
   const std::string component = text.substr(0, dot);
   const std::string port = text.substr(dot + 1);
-  const int index = model.find_component(component);
-  if (index < 0) fail(node, fmt::format("unknown component '{}' in '{}'", component, text));
+  if (auto sub = scope_.subsystems.find(component); sub != scope_.subsystems.end()) {
+    direct = false;
+    auto found = sub->second->ports.find(port);
+    if (found == sub->second->ports.end()) {
+      std::vector<std::string> ports;
+      for (const auto& [name, refs] : sub->second->ports) ports.push_back(name);
+      fail(node, fmt::format("subsystem '{}' ({}) has no port '{}' (ports: {})", component,
+                             sub->second->file, port, join(ports)));
+    }
+    return found->second;
+  }
+  auto local = scope_.components.find(component);
+  if (local == scope_.components.end()) {
+    fail(node, fmt::format("unknown component '{}' in '{}'", component, text));
+  }
+  direct = true;
+  const int index = local->second;
   const Declaration& declaration = model.components[index].component->declaration();
   const int port_index = declaration.find_port(port);
   if (port_index < 0) {
@@ -651,7 +873,7 @@ PortRef Loader::resolve_port(const YAML::Node& node, const Model& model) {
     fail(node, fmt::format("component '{}' ({}) has no port '{}' (ports: {})", component,
                            model.components[index].type->name, port, join(ports)));
   }
-  return PortRef{index, port_index};
+  return {PortRef{index, port_index}};
 }
 
 void Loader::load_connections(const YAML::Node& node, Model& model) {
@@ -671,18 +893,23 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
     const PortSpec* driver = nullptr;
     std::string driver_name;
     for (const YAML::Node& port_node : net_node) {
-      const PortRef ref = resolve_port(port_node, model);
+     bool direct = true;
+     for (const PortRef& ref : resolve_ports(port_node, model, direct)) {
       const std::string name = model.port_name(ref);
-      auto [previous, inserted] = used.emplace(std::make_pair(ref.component, ref.port),
-                                               std::make_pair(where(port_node), model.nets.size()));
-      if (!inserted && previous->second.second == model.nets.size()) {
-        fail(port_node, fmt::format("port '{}' is listed twice in one net (also at {})", name,
-                                    previous->second.first.to_string()));
-      }
-      if (!inserted) {
-        fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
-                                    "connections in one net",
-                                    name, previous->second.first.to_string()));
+      // A subsystem's port may already be in one of its own nets: the nets merge (see
+      // merge_nets_across_files). Only a port this file names twice is an error.
+      if (direct) {
+        auto [previous, inserted] = used.emplace(std::make_pair(ref.component, ref.port),
+                                                 std::make_pair(where(port_node), model.nets.size()));
+        if (!inserted && previous->second.second == model.nets.size()) {
+          fail(port_node, fmt::format("port '{}' is listed twice in one net (also at {})", name,
+                                      previous->second.first.to_string()));
+        }
+        if (!inserted) {
+          fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
+                                      "connections in one net",
+                                      name, previous->second.first.to_string()));
+        }
       }
       const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
       if (first == nullptr) {
@@ -710,12 +937,68 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
         driver_name = name;
       }
       net.ports.push_back(ref);
+     }
     }
     if (first->domain == Domain::kSignal && driver == nullptr) {
       fail(net_node, fmt::format("signal net of '{}' has no driver (no output port)", first_name));
     }
     model.nets.push_back(std::move(net));
   }
+}
+
+void Loader::merge_nets_across_files(Model& model) {
+  // Nets that share a port (a subsystem's port connected inside and outside it) are
+  // one net: union-find over the nets, by port.
+  std::vector<int> parent(model.nets.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> root = [&](int n) { return parent[n] == n ? n : parent[n] = root(parent[n]); };
+  std::map<std::pair<int, int>, int> net_of_port;
+  for (std::size_t n = 0; n < model.nets.size(); ++n) {
+    for (const PortRef& ref : model.nets[n].ports) {
+      auto [found, inserted] = net_of_port.emplace(std::make_pair(ref.component, ref.port), n);
+      if (!inserted) parent[root(static_cast<int>(n))] = root(found->second);
+    }
+  }
+  std::map<int, Net> merged;
+  std::vector<int> order;
+  for (std::size_t n = 0; n < model.nets.size(); ++n) {
+    const int r = root(static_cast<int>(n));
+    auto [target, inserted] = merged.emplace(r, Net{{}, model.nets[n].location});
+    if (inserted) order.push_back(r);
+    for (const PortRef& ref : model.nets[n].ports) {
+      if (std::find_if(target->second.ports.begin(), target->second.ports.end(),
+                       [&](const PortRef& p) { return p.component == ref.component && p.port == ref.port; }) ==
+          target->second.ports.end()) {
+        target->second.ports.push_back(ref);
+      }
+    }
+  }
+  if (order.size() == model.nets.size()) return;
+  std::vector<Net> nets;
+  for (int r : order) {
+    Net& net = merged[r];
+    // The rules each file checked on its nets, again on the merged ones.
+    int imposers = 0, drivers = 0;
+    std::string names;
+    for (const PortRef& ref : net.ports) {
+      const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
+      const PortSpec& first =
+          model.components[net.ports[0].component].component->declaration().ports[net.ports[0].port];
+      names += (names.empty() ? "" : ", ") + model.port_name(ref);
+      if (spec.domain != first.domain) {
+        throw ModelError(net.location, fmt::format("domain mismatch in the net of '{}' and '{}'",
+                                                   model.port_name(net.ports[0]), model.port_name(ref)));
+      }
+      imposers += spec.imposes_across ? 1 : 0;
+      drivers += spec.direction == PortDirection::kOutput ? 1 : 0;
+    }
+    if (imposers > 1) {
+      throw ModelError(net.location, fmt::format("two components impose the value of one net: {}", names));
+    }
+    if (drivers > 1) throw ModelError(net.location, fmt::format("signal net has two drivers: {}", names));
+    nets.push_back(std::move(net));
+  }
+  model.nets = std::move(nets);
 }
 
 void Loader::check_signal_inputs(const Model& model) {
@@ -740,14 +1023,13 @@ void Loader::check_signal_inputs(const Model& model) {
 void Loader::load_outputs(const YAML::Node& node, Model& model) {
   std::vector<std::pair<std::string, YAML::Node>> requests;
   if (!node) {
-    for (const ComponentInstance& instance : model.components) {
-      for (const auto& observable : instance.component->declaration().observables) {
-        const std::string path = instance.name + "." + observable.name;
-        model.outputs.push_back(Output{path, observable.unit,
-                                       model.find_component(instance.name),
-                                       OutputSource::kObservable,
-                                       instance.component->declaration().find_observable(
-                                           observable.name),
+    for (std::size_t c = 0; c < model.components.size(); ++c) {
+      const ComponentInstance& instance = model.components[c];
+      const Declaration& declaration = instance.component->declaration();
+      for (std::size_t o = 0; o < declaration.observables.size(); ++o) {
+        model.outputs.push_back(Output{instance.name + "." + declaration.observables[o].name,
+                                       declaration.observables[o].unit, static_cast<int>(c),
+                                       OutputSource::kObservable, static_cast<int>(o),
                                        instance.location});
       }
     }
@@ -766,44 +1048,80 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
   }
   std::set<std::string> names;
   for (const auto& [name, target] : requests) {
-    if (!target.IsScalar()) fail(target, fmt::format("output '{}' must name 'component.observable'", name));
     if (!names.insert(name).second) fail(target, fmt::format("duplicate output name '{}'", name));
-    const std::string text = target.Scalar();
-    const std::size_t dot = text.find('.');
+    model.outputs.push_back(resolve_output(name, target));
+  }
+}
+
+// "component.item" in this file, "instance.output" of a subsystem (its named output), or a
+// path into it ("front_left.damper.p_rebound").
+Output Loader::resolve_output(const std::string& name, const YAML::Node& target) const {
+  if (!target.IsScalar()) fail(target, fmt::format("output '{}' must name 'component.observable'", name));
+  const std::string text = target.Scalar();
+  const Scope* scope = &scope_;
+  std::string rest = text;
+  while (true) {
+    const std::size_t dot = rest.find('.');
     if (dot == std::string::npos) {
       fail(target, fmt::format("output '{}': '{}' is not of the form 'component.name'", name, text));
     }
-    const std::string component = text.substr(0, dot);
-    const std::string item = text.substr(dot + 1);
-    const int index = model.find_component(component);
-    if (index < 0) fail(target, fmt::format("output '{}': unknown component '{}'", name, component));
-    const Declaration& declaration = model.components[index].component->declaration();
-    Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
-    if (int o = declaration.find_observable(item); o >= 0) {
-      output.index = o;
-      output.unit = declaration.observables[o].unit;
-    } else if (int p = declaration.find_port(item); p >= 0) {
-      output.source = OutputSource::kAcross;
-      output.index = p;
-      const PortSpec& spec = declaration.ports[p];
-      output.unit = spec.domain == Domain::kSignal ? "1"
-                                                   : std::string(domain_info(spec.domain).across_unit);
-    } else if (int v = declaration.find_variable(item); v >= 0) {
-      output.source = OutputSource::kVariable;
-      output.index = v;
-      output.unit = declaration.variables[v].unit;
-    } else {
-      std::vector<std::string> available;
-      for (const auto& spec : declaration.observables) available.push_back(spec.name);
-      for (const auto& spec : declaration.ports) available.push_back(spec.name);
-      for (const auto& spec : declaration.variables) available.push_back(spec.name);
-      fail(target, fmt::format("output '{}': component '{}' ({}) has no observable, port or "
-                               "variable '{}' (available: {})",
-                               name, component, model.components[index].type->name, item,
-                               join(available)));
+    const std::string head = rest.substr(0, dot);
+    const std::string tail = rest.substr(dot + 1);
+    if (auto local = scope->components.find(head); local != scope->components.end()) {
+      return component_output(name, local->second, tail, target);
     }
-    model.outputs.push_back(std::move(output));
+    auto sub = scope->subsystems.find(head);
+    if (sub == scope->subsystems.end()) {
+      fail(target, fmt::format("output '{}': unknown component '{}' in '{}'", name, head, text));
+    }
+    const Scope& inner = *sub->second;
+    if (tail.find('.') == std::string::npos && inner.components.count(tail) == 0) {
+      auto found = inner.outputs.find(tail);
+      if (found == inner.outputs.end()) {
+        std::vector<std::string> available;
+        for (const auto& [output_name, output] : inner.outputs) available.push_back(output_name);
+        fail(target, fmt::format("output '{}': subsystem '{}' ({}) has no output '{}' (outputs: {})",
+                                 name, head, inner.file, tail, join(available)));
+      }
+      Output output = found->second;
+      output.name = name;
+      output.location = where(target);
+      return output;
+    }
+    scope = &inner;
+    rest = tail;
   }
+}
+
+Output Loader::component_output(const std::string& name, int index, const std::string& item,
+                                const YAML::Node& target) const {
+  const Model& model = context_.model;
+  const Declaration& declaration = model.components[index].component->declaration();
+  Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
+  if (int o = declaration.find_observable(item); o >= 0) {
+    output.index = o;
+    output.unit = declaration.observables[o].unit;
+  } else if (int p = declaration.find_port(item); p >= 0) {
+    output.source = OutputSource::kAcross;
+    output.index = p;
+    const PortSpec& spec = declaration.ports[p];
+    output.unit = spec.domain == Domain::kSignal ? "1"
+                                                 : std::string(domain_info(spec.domain).across_unit);
+  } else if (int v = declaration.find_variable(item); v >= 0) {
+    output.source = OutputSource::kVariable;
+    output.index = v;
+    output.unit = declaration.variables[v].unit;
+  } else {
+    std::vector<std::string> available;
+    for (const auto& spec : declaration.observables) available.push_back(spec.name);
+    for (const auto& spec : declaration.ports) available.push_back(spec.name);
+    for (const auto& spec : declaration.variables) available.push_back(spec.name);
+    fail(target, fmt::format("output '{}': component '{}' ({}) has no observable, port or "
+                             "variable '{}' (available: {})",
+                             name, model.components[index].name,
+                             model.components[index].type->name, item, join(available)));
+  }
+  return output;
 }
 
 double Loader::real_setting(const YAML::Node& node, const std::string& key,
@@ -895,13 +1213,16 @@ Model load_model_from_string(const std::string& text, const std::string& path,
     throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
                      "malformed YAML: " + error.msg);
   }
-  Loader loader(path, text, options);
+  Model model;
+  LoadContext context{options, model, {}, {}, {path}};
+  Loader loader(path, text, context, "");
   try {
-    return loader.load(root);
+    loader.load(root);
   } catch (const YAML::Exception& error) {
     throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
                      "unexpected YAML structure: " + error.msg);
   }
+  return model;
 }
 
 Model load_model(const std::string& path, const LoadOptions& options) {

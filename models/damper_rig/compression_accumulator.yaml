@@ -1,27 +1,23 @@
-# Damper with one accumulator, directly on the compression chamber (paper Fig. 1b).
+# The damper with an accumulator on its compression chamber (paper Fig. 1b) on the test rig: the rod driven by
+# z = amplitude sin(2 pi frequency t), the body fixed. The damper is ../dampers/compression_accumulator.yaml.
 model: rig_compression_accumulator
-include_parameters: damper_parameters.yaml
+parameters:
+  amplitude: 25 mm
+  frequency: 3 Hz
 components:
   actuator: {type: translational.prescribed_motion, kind: sine, amplitude: $amplitude,
              frequency: $frequency}
   frame: {type: translational.ground}
-  damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
-           stroke: $stroke, dead_volume_rebound: $dead_volume, dead_volume_compression: $dead_volume,
-           p0: $chamber_pressure}
-  piston_orifice: {type: hydraulic.orifice, diameter: $piston_orifice_diameter}
-  accumulator_lower: {type: hydraulic.accumulator, volume: $accumulator_volume, precharge: $precharge,
-                      p0: $accumulator_pressure, gamma: $gamma}
+  damper: {subsystem: ../dampers/compression_accumulator.yaml}
 connections:
-  - [actuator.p, damper.rod]
-  - [frame.p, damper.body]
-  - [damper.rebound, piston_orifice.a]
-  - [damper.compression, piston_orifice.b, accumulator_lower.a]
+  - [actuator.p, damper.upper]
+  - [frame.p, damper.lower]
 outputs:
-  displacement: damper.z
+  displacement: damper.stroke
   velocity: damper.velocity
   force: damper.force
-  p_rebound: damper.rebound
-  p_compression: damper.compression
-  p_gas_compression: accumulator_lower.gas_pressure
-  q_piston: piston_orifice.flow
+  p_rebound: damper.p_rebound
+  p_compression: damper.p_compression
+  q_piston: damper.q_piston
+  p_gas_compression: damper.p_gas_compression
 simulation: {t_end: 2 s, output_interval: 0.25 ms, rtol: 1e-6}

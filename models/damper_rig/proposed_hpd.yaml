@@ -1,44 +1,28 @@
-# The proposed hydro-pneumatic damper (paper Fig. 3, Eqs. 13-17): each chamber reaches
-# its accumulator only through a pair of check valves, so the gas pressure is decoupled
-# from the chamber pressure inside the cracking band.
-#   cv1: rebound chamber P1 -> upper accumulator LU     cv2: LU -> P1
-#   cv3: compression chamber P2 -> lower accumulator LL cv4: LL -> P2
+# The proposed hydro-pneumatic damper (paper Fig. 3) on the test rig: the rod driven by
+# z = amplitude sin(2 pi frequency t), the body fixed. The damper is ../dampers/proposed_hpd.yaml.
 model: rig_proposed_hpd
-include_parameters: damper_parameters.yaml
+parameters:
+  amplitude: 25 mm
+  frequency: 3 Hz
 components:
   actuator: {type: translational.prescribed_motion, kind: sine, amplitude: $amplitude,
              frequency: $frequency}
   frame: {type: translational.ground}
-  damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
-           stroke: $stroke, dead_volume_rebound: $dead_volume, dead_volume_compression: $dead_volume,
-           p0: $chamber_pressure}
-  piston_orifice: {type: hydraulic.orifice, diameter: $piston_orifice_diameter}
-  accumulator_upper: {type: hydraulic.accumulator, volume: $accumulator_volume, precharge: $precharge,
-                      p0: $accumulator_pressure, gamma: $gamma}
-  accumulator_lower: {type: hydraulic.accumulator, volume: $accumulator_volume, precharge: $precharge,
-                      p0: $accumulator_pressure, gamma: $gamma}
-  cv1: {type: hydraulic.check_valve, cracking_pressure: $cracking_pressure, gradient: $check_valve_gradient}
-  cv2: {type: hydraulic.check_valve, cracking_pressure: $cracking_pressure, gradient: $check_valve_gradient}
-  cv3: {type: hydraulic.check_valve, cracking_pressure: $cracking_pressure, gradient: $check_valve_gradient}
-  cv4: {type: hydraulic.check_valve, cracking_pressure: $cracking_pressure, gradient: $check_valve_gradient}
+  damper: {subsystem: ../dampers/proposed_hpd.yaml}
 connections:
-  - [actuator.p, damper.rod]
-  - [frame.p, damper.body]
-  - [damper.rebound, piston_orifice.a, cv1.a, cv2.b]
-  - [damper.compression, piston_orifice.b, cv3.a, cv4.b]
-  - [accumulator_upper.a, cv1.b, cv2.a]
-  - [accumulator_lower.a, cv3.b, cv4.a]
+  - [actuator.p, damper.upper]
+  - [frame.p, damper.lower]
 outputs:
-  displacement: damper.z
+  displacement: damper.stroke
   velocity: damper.velocity
   force: damper.force
-  p_rebound: damper.rebound
-  p_compression: damper.compression
-  p_gas_rebound: accumulator_upper.gas_pressure
-  p_gas_compression: accumulator_lower.gas_pressure
-  q_piston: piston_orifice.flow
-  q_cv1: cv1.flow
-  q_cv2: cv2.flow
-  q_cv3: cv3.flow
-  q_cv4: cv4.flow
+  p_rebound: damper.p_rebound
+  p_compression: damper.p_compression
+  q_piston: damper.q_piston
+  p_gas_rebound: damper.p_gas_rebound
+  p_gas_compression: damper.p_gas_compression
+  q_cv1: damper.q_cv1
+  q_cv2: damper.q_cv2
+  q_cv3: damper.q_cv3
+  q_cv4: damper.q_cv4
 simulation: {t_end: 2 s, output_interval: 0.25 ms, rtol: 1e-6}

@@ -19,7 +19,7 @@ done
 echo "== Fig. 4: proposed damper, check-valve gradients"
 for gradient in "0.01 L/min/bar" "0.1 L/min/bar" "1 L/min/bar" "10 L/min/bar"; do
   file="$out/proposed_gradient_${gradient%% *}.csv"
-  "$hpsim" run "$here/proposed_hpd.yaml" -o "$file" -q --set "check_valve_gradient=$gradient"
+  "$hpsim" run "$here/proposed_hpd.yaml" -o "$file" -q --set "damper.check_valve_gradient=$gradient"
   echo "-- gradient $gradient"
   "$hpsim" loop "$file" --period "$period" --at "0.34 m/s"
 done

@@ -1,4 +1,5 @@
-# Damper data shared by every rig variant (and by the quarter car and the truck).
+# Damper data shared by every damper subsystem, so the rig, the quarter car and the truck
+# use the same dampers; an instance may override any of them.
 # Paper values where it gives them (its Abbreviations table); the rest chosen once, with
 # sources, in docs/reproduction.md ("Damper parameters").
 piston_diameter: 60 mm            # chosen: heavy-truck strut size
@@ -13,6 +14,3 @@ accumulator_pressure: 7 MPa       # paper: P_LL, P_LU
 gamma: 1.4                        # adiabatic gas at ride frequencies
 cracking_pressure: 0.5 MPa        # paper: P_crack,i
 check_valve_gradient: 1 L/min/bar # paper: grad_i
-# Rig excitation: z = amplitude sin(2 pi frequency t)
-amplitude: 25 mm
-frequency: 3 Hz

@@ -1,0 +1,24 @@
+# Hydraulic damper (paper Fig. 1a): two chambers and the piston orifice, no accumulator.
+# A single-rod damper without a reservoir cannot move (the rod volume would have to be
+# absorbed by compressing the oil by several per cent), so this one is a through-rod
+# damper: both chambers are annuli of the same piston and rod (docs/reproduction.md).
+subsystem: hydraulic_damper
+include_parameters: parameters.yaml
+ports:
+  upper: damper.rod    # to the sprung side: moves +z when the damper extends
+  lower: damper.body   # to the unsprung side
+components:
+  damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
+           through_rod: true, stroke: $stroke, dead_volume_rebound: $dead_volume,
+           dead_volume_compression: $dead_volume, p0: $chamber_pressure}
+  piston_orifice: {type: hydraulic.orifice, diameter: $piston_orifice_diameter}
+connections:
+  - [damper.rebound, piston_orifice.a]
+  - [damper.compression, piston_orifice.b]
+outputs:
+  force: damper.force
+  stroke: damper.z
+  velocity: damper.velocity
+  p_rebound: damper.rebound
+  p_compression: damper.compression
+  q_piston: piston_orifice.flow
