@@ -9,6 +9,7 @@
 #include "framework/csv_table.hpp"
 #include "framework/damper_loop.hpp"
 #include "framework/describe.hpp"
+#include "framework/metrics.hpp"
 #include "framework/netlist.hpp"
 #include "framework/plugin.hpp"
 #include "framework/recorder.hpp"
@@ -48,13 +49,22 @@ LoadOptions make_options(const std::vector<std::string>& settings, const std::st
 }
 
 int command_run(const std::string& model_path, std::string output_path,
-                const LoadOptions& options, bool quiet) {
+                const LoadOptions& options, bool quiet, bool metrics, const std::string& metrics_from) {
   const auto start = std::chrono::steady_clock::now();
   const hpsim::Model model = hpsim::load_model(model_path, options);
   hpsim::System system(model);
   if (output_path.empty()) output_path = model.name + ".csv";
+  double from = model.settings.t_start;
+  if (!metrics_from.empty()) {
+    try {
+      from = hpsim::parse_value_as(metrics_from, "s");
+    } catch (const hpsim::UnitError& error) {
+      throw CLI::ValidationError("--metrics-from", error.what());
+    }
+  }
   hpsim::CsvRecorder recorder(output_path, model.outputs);
-  const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, recorder);
+  hpsim::MetricsRecorder statistics(model.outputs.size(), from, &recorder);
+  const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, statistics);
   recorder.commit();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -68,6 +78,10 @@ int command_run(const std::string& model_path, std::string output_path,
         stats.unknowns, stats.nonzeros, stats.linear_solver, stats.steps,
         stats.residual_evaluations, stats.jacobian_evaluations, stats.zero_crossing_events,
         stats.sample_hits, seconds);
+  }
+  if (metrics) {
+    std::cout << fmt::format("\nmetrics over t >= {:g} s:\n", from)
+              << hpsim::format_metrics(model.outputs, statistics.statistics());
   }
   return 0;
 }
@@ -154,6 +168,10 @@ int main(int argc, char** argv) {
   run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
   run->add_flag("-q,--quiet", quiet, "print nothing on success");
+  bool metrics = false;
+  std::string metrics_from;
+  run->add_flag("--metrics", metrics, "print RMS, mean, min, max and peak-to-peak of each output");
+  run->add_option("--metrics-from", metrics_from, "start of the metrics window, e.g. '2 s'");
   add_plugin_option(run);
 
   CLI::App* check = app.add_subcommand("check", "load and validate a netlist, print its size");
@@ -205,7 +223,8 @@ int main(int argc, char** argv) {
 
   try {
     for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
-    if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet);
+    if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet, metrics,
+                                         metrics_from);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (loop->parsed()) {

@@ -126,6 +126,7 @@ struct VariableSpec {
   bool differential = true;
   double start = 0.0;    // fixed start of a differential variable, guess of an algebraic one
   double nominal = 1.0;  // typical magnitude: scales the absolute tolerance
+  bool free_at_rest = false;  // a deflection the static-equilibrium solve may change
 };
 
 struct NamedSpec {
@@ -206,6 +207,9 @@ class Builder {
                      double nominal, const std::string& description);
   VarId algebraic(const std::string& name, const std::string& unit, double guess,
                   double nominal, const std::string& description);
+  // Marks a deflection (a spring's extension, a tyre's compression) that the
+  // static-equilibrium solve sets so the model starts at rest under its loads.
+  void free_at_rest(VarId var) { declaration_.variables.at(var.index).free_at_rest = true; }
   ObservableId observable(const std::string& name, const std::string& unit,
                           const std::string& description);
   ModeId mode(const std::string& name, double initial, const std::string& description);

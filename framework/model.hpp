@@ -70,6 +70,7 @@ struct SimulationSettings {
   double initial_step = 0.0;  // 0: chosen by IDA
   long long max_steps = 100000;  // per output interval
   std::string linear_solver = "auto";  // auto | klu | dense
+  bool start_at_equilibrium = false;   // start: equilibrium -> static solve before t_start
 };
 
 struct Model {

@@ -1170,6 +1170,13 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         const double steps = real_setting(node, key, "1");
         if (!(steps >= 1 && steps == std::floor(steps))) fail(it->second, "max_steps must be a positive integer");
         settings.max_steps = static_cast<long long>(steps);
+      } else if (key == "start") {
+        const std::string start = it->second.Scalar();
+        if (start != "given" && start != "equilibrium") {
+          fail(it->second, "start must be 'given' (start values as declared) or 'equilibrium' "
+                           "(settle deflections to static equilibrium first)");
+        }
+        settings.start_at_equilibrium = start == "equilibrium";
       } else if (key == "linear_solver") {
         settings.linear_solver = it->second.Scalar();
         if (settings.linear_solver != "auto" && settings.linear_solver != "klu" &&
@@ -1179,7 +1186,7 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
       } else {
         fail(it->first, fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
                                     "output_interval, rtol, atol, max_step, initial_step, "
-                                    "max_steps, linear_solver)",
+                                    "max_steps, linear_solver, start)",
                                     key));
       }
     }

@@ -105,6 +105,7 @@ void System::build_nets() {
     nominal_.push_back(nominal > 0.0 ? nominal : info.across_nominal);
     differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
     variable_slot_.push_back(-1);
+    free_at_rest_.push_back(false);
   }
 }
 
@@ -186,6 +187,7 @@ void System::build_slots() {
       nominal_.push_back(variable.nominal > 0.0 ? variable.nominal : 1.0);
       differential_.push_back(variable.differential ? 1.0 : 0.0);
       variable_slot_.push_back(static_cast<int>(c));
+      free_at_rest_.push_back(variable.free_at_rest);
     }
     slot.direct_layout = slot.layout;
     for (std::size_t p = 0; p < declaration.ports.size(); ++p) {

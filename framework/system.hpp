@@ -39,6 +39,10 @@ class System {
   const std::vector<double>& nominal() const { return nominal_; }
   // "pressure at [v1.a, o1.b]" or "body.x"; the component that owns it ("" for a net).
   std::string variable_name(int index) const;
+  // The domain of net `index` (index < num_nets()).
+  Domain net_domain(int index) const { return nets_[index].domain; }
+  // True for deflections the static-equilibrium solve may change.
+  bool free_at_rest(int index) const { return free_at_rest_[index]; }
   std::string variable_owner(int index) const;
 
   // Residual at (t, y, y'). Returns false if a component produced a non-finite value;
@@ -113,6 +117,7 @@ class System {
   std::vector<Slot> slots_;
   std::vector<double> start_y_, start_yp_, differential_, nominal_;
   std::vector<int> variable_slot_;  // owning component of each unknown; -1 for a net
+  std::vector<bool> free_at_rest_;
   std::vector<std::int64_t> column_starts_, row_indices_;
   std::vector<double> modes_;
   int num_zero_crossings_ = 0;

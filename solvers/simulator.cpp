@@ -1,5 +1,7 @@
 #include "solvers/simulator.hpp"
 
+#include "solvers/static_equilibrium.hpp"
+
 #include <fmt/format.h>
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
@@ -137,7 +139,9 @@ class Integrator {
     y_ = N_VNew_Serial(n, context_);
     yp_ = N_VNew_Serial(n, context_);
     weights_ = N_VNew_Serial(n, context_);
-    std::copy(system.start_y().begin(), system.start_y().end(), N_VGetArrayPointer(y_));
+    std::vector<double> start = system.start_y();
+    if (settings.start_at_equilibrium) solve_static_equilibrium(system, settings.t_start, start);
+    std::copy(start.begin(), start.end(), N_VGetArrayPointer(y_));
     std::copy(system.start_yp().begin(), system.start_yp().end(), N_VGetArrayPointer(yp_));
     ida_ = IDACreate(context_);
     check(IDASetErrHandlerFn(ida_, error_handler, &data_), "IDASetErrHandlerFn");

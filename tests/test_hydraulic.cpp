@@ -248,13 +248,12 @@ TEST(Accumulator, EmptyBelowPrechargeThenCharges) {
   const auto p = run.column("p");
   const auto p_gas = run.column("p_gas");
   const auto v_gas = run.column("v_gas");
-  EXPECT_EQ(run.statistics.zero_crossing_events, 1);
   bool charged_seen = false;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i] < 53e5 - 1.0) {
+    if (p[i] < 53e5 - 2.65e3) {  // below the 0.1 % blend around the precharge
       EXPECT_DOUBLE_EQ(v_gas[i], 0.5e-3) << "empty: gas at its full volume";
       EXPECT_DOUBLE_EQ(p_gas[i], 53e5) << "empty: gas at precharge";
-    } else if (p[i] > 53e5 + 1e3) {
+    } else if (p[i] > 53e5 + 2.65e3) {
       charged_seen = true;
       EXPECT_NEAR(p_gas[i], p[i], 1e-9 * p[i]);
     }

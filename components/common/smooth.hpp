@@ -15,6 +15,14 @@ S smooth_ramp(const S& x, double width) {
   return x * x / (2.0 * width);
 }
 
+// The slope of smooth_ramp: 0 below 0, x / w up to w, 1 above.
+template <class S>
+S smooth_ramp_slope(const S& x, double width) {
+  if (x <= 0.0) return S(0.0);
+  if (x >= width) return S(1.0);
+  return x / width;
+}
+
 // Clamps x to [0, 1] with both corners rounded over `width`: exactly 0 for x <= 0 and
 // exactly 1 for x >= 1 + width.
 template <class S>

@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "framework/registry.hpp"
 
@@ -9,7 +10,9 @@ namespace hpsim {
 //   charged (p > p_pre): p_gas = p,  V_gas = V0 (p_pre / p)^(1/gamma)
 //   empty   (p <= p_pre): p_gas = p_pre, V_gas = V0 (the separator rests on its stop)
 //   V_liquid = V_dead + V0 - V_gas;  q_in = (rho/rho0) (V_liquid / E(p) dp/dt + dV_liquid/dt)
-// Charging and emptying are a real switch of the law: an event at p = p_pre.
+// The two laws are joined C1 over 0.1 % of the precharge around p_pre. An event there
+// would chatter: an accumulator drained to its stop while a check valve still feeds it
+// sits on p = p_pre, switching at every step.
 class Accumulator final : public ComponentBase<Accumulator> {
  public:
   static constexpr const char* kDescription =
@@ -18,7 +21,8 @@ class Accumulator final : public ComponentBase<Accumulator> {
       "  empty  (p <= p_pre): p_gas = p_pre, V_gas = V0 (empty of liquid)\n"
       "  V_liquid = V_dead + V0 - V_gas\n"
       "  q_in = (rho/rho0) (V_liquid/E(p) dp/dt + dV_liquid/dt)\n"
-      "The switch between charged and empty is an event at p = p_pre.";
+      "The two laws are joined C1 over 0.1 % of p_pre (no event: a drained accumulator\n"
+      "fed by a check valve sits at p_pre and would switch at every step).";
 
   explicit Accumulator(Builder& b) : fluid_(b) {
     gas_volume_0_ = b.real("volume", "m^3", std::nullopt, Bounds::positive(),
@@ -35,8 +39,6 @@ class Accumulator final : public ComponentBase<Accumulator> {
     b.uses_across_derivative(port_);
     b.across_start(port_, p0);
     b.across_nominal(port_, std::max(p0, 1e5));
-    charged_ = b.mode("charged", p0 > precharge_ ? 1.0 : 0.0, "1 while the gas is compressed");
-    b.zero_crossing("precharge");
     gas_pressure_ = b.observable("gas_pressure", "Pa", "gas pressure");
     gas_volume_ = b.observable("gas_volume", "m^3", "gas volume");
     liquid_volume_ = b.observable("liquid_volume", "m^3", "liquid volume incl. dead volume");
@@ -48,32 +50,26 @@ class Accumulator final : public ComponentBase<Accumulator> {
   void residual(Equations<S>& x) const {
     const S& p = x.across(port_);
     const S& dp_dt = x.across_derivative(port_);
-    const bool charged = x.mode(charged_) > 0.5;
-    const S gas_volume = charged ? gas_volume_0_ * pow(precharge_ / p, 1.0 / gamma_) : S(gas_volume_0_);
-    const S gas_volume_rate = charged ? -gas_volume / (gamma_ * p) * dp_dt : S(0.0);
+    const double blend = 1e-3 * precharge_;
+    const S shifted = p - precharge_ + 0.5 * blend;
+    const S gas_pressure = precharge_ + smooth_ramp(shifted, blend);
+    const S gas_volume = gas_volume_0_ * pow(precharge_ / gas_pressure, 1.0 / gamma_);
+    const S gas_volume_rate =
+        -gas_volume / (gamma_ * gas_pressure) * smooth_ramp_slope(shifted, blend) * dp_dt;
     const S liquid_volume = dead_volume_ + gas_volume_0_ - gas_volume;
     const S q = fluid_.storage_flow(p, dp_dt, liquid_volume, -gas_volume_rate);
     x.add_through(port_, q);
-    x.observe(gas_pressure_, charged ? p : S(precharge_));
+    x.observe(gas_pressure_, gas_pressure);
     x.observe(gas_volume_, gas_volume);
     x.observe(liquid_volume_, liquid_volume);
     x.observe(mass_, fluid_.mass(p, liquid_volume));
     x.observe(flow_, q);
   }
 
-  // Charged: p - p_pre falls through zero. Empty: rises through zero.
-  void zero_crossings(const LocalState& x, std::span<double> g) const override {
-    g[0] = x.across(port_) - precharge_;
-  }
-  void on_zero_crossing(int, int direction, const LocalState&, Modes& modes) const override {
-    modes.set(charged_, direction > 0 ? 1.0 : 0.0);
-  }
-
  private:
   FluidProperties fluid_;
   double gas_volume_0_ = 0.0, precharge_ = 0.0, gamma_ = 1.4, dead_volume_ = 0.0;
   PortId port_;
-  ModeId charged_;
   ObservableId gas_pressure_, gas_volume_, liquid_volume_, mass_, flow_;
 };
 

@@ -13,7 +13,8 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
   static constexpr const char* kDescription =
       Axis::kHasGravity ? "Linear spring between flanges a and b.\n"
                           "  ds/dt = v_b - v_a       s: extension from the free length\n"
-                          "  T = k s + f0            tension: pulls a and b together when positive"
+                          "  T = k s + f0            tension: pulls a and b together when positive\n"
+                          "  travel = s - s(t0): deflection since the start (after any static solve)"
                         : "Linear torsion spring between flanges a and b.\n"
                           "  d(angle)/dt = w_b - w_a  angle: twist from the free position\n"
                           "  T = k angle + f0          torque: turns a and b together when positive";
@@ -28,7 +29,10 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
     b_ = b.port("b", Axis::kDomain, "flange b");
     deflection_ = b.differential(Axis::kDeflection, Axis::kPositionUnit, s0,
                                  0.1 * Axis::kPositionNominal, "deflection from the free length");
+    b.free_at_rest(deflection_);
     effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "tension");
+    travel_ = b.observable("travel", Axis::kPositionUnit, "deflection since the start");
+    start_deflection_ = b.mode("start_deflection", s0, "deflection at the start");
   }
 
   template <class S>
@@ -37,6 +41,12 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
     apply_tension(x, a_, b_, tension);
     x.set_residual(deflection_, x.derivative(deflection_) - (x.across(b_) - x.across(a_)));
     x.observe(effort_, tension);
+    x.observe(travel_, x.value(deflection_) - x.mode(start_deflection_));
+  }
+
+  // The start deflection may come from the static-equilibrium solve.
+  void initialize_modes(const LocalState& x, Modes& modes) const override {
+    modes.set(start_deflection_, x.value(deflection_));
   }
 
  private:
@@ -44,7 +54,8 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
   double preload_ = 0.0;
   PortId a_, b_;
   VarId deflection_;
-  ObservableId effort_;
+  ObservableId effort_, travel_;
+  ModeId start_deflection_;
 };
 
 }  // namespace hpsim

@@ -1,0 +1,46 @@
+// Streaming statistics of recorded outputs: RMS, mean, min, max, peak-to-peak, without
+// storing the run. Samples are the outputs at the fixed output interval.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "framework/model.hpp"
+#include "solvers/simulator.hpp"
+
+namespace hpsim {
+
+struct OutputStatistics {
+  std::size_t count = 0;
+  double sum = 0.0;
+  double sum_of_squares = 0.0;
+  double minimum = std::numeric_limits<double>::infinity();
+  double maximum = -std::numeric_limits<double>::infinity();
+
+  void add(double value);
+  double mean() const { return count ? sum / static_cast<double>(count) : 0.0; }
+  double rms() const;
+  double peak_to_peak() const { return count ? maximum - minimum : 0.0; }
+};
+
+// Passes every record on to `next` (if any) and keeps statistics of the records at
+// t >= from.
+class MetricsRecorder final : public OutputSink {
+ public:
+  MetricsRecorder(std::size_t outputs, double from, OutputSink* next)
+      : statistics_(outputs), from_(from), next_(next) {}
+  void record(double t, std::span<const double> values) override;
+  const std::vector<OutputStatistics>& statistics() const { return statistics_; }
+
+ private:
+  std::vector<OutputStatistics> statistics_;
+  double from_;
+  OutputSink* next_;
+};
+
+// A Markdown table: one row per output, with its unit.
+std::string format_metrics(const std::vector<Output>& outputs,
+                           const std::vector<OutputStatistics>& statistics);
+
+}  // namespace hpsim

@@ -1,0 +1,28 @@
+# Quarter car (paper Eqs. 18-19) with a linear spring and damper, on the paper's
+# random-step road, started at static equilibrium. The reference for the closed-form
+# frequency response test (with a sine road: --set road.kind=sine is not enough, the
+# test builds its own sine road).
+model: quarter_car_linear
+include_parameters: parameters.yaml
+parameters:
+  c_s: 8000 N*s/m   # chosen: about 0.27 of critical damping for the sprung mass
+components:
+  road: {type: vehicle.road, kind: random_steps, min: $road_min, max: $road_max,
+         period: $road_period, rise_time: $road_rise_time, seed: $seed}
+  tyre: {type: vehicle.tyre_vertical, stiffness: $k_us, damping: $c_us}
+  wheel: {type: translational.mass, mass: $m_us, gravity: true}
+  spring: {type: translational.spring, stiffness: $k_s}
+  damper: {type: translational.damper, damping: $c_s}
+  body: {type: translational.mass, mass: $m_s, gravity: true}
+connections:
+  - [road.y, tyre.road]
+  - [tyre.hub, wheel.p, spring.a, damper.a]
+  - [spring.b, damper.b, body.p]
+outputs:
+  sprung_acc: body.a
+  sprung_disp: body.x
+  susp_travel: spring.travel
+  tyre_load: tyre.load_change
+  unsprung_acc: wheel.a
+  road: road.y
+simulation: {t_end: 20 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}
