@@ -12,6 +12,7 @@ foreach(plugin gain duplicate unmarked wrong_abi)
   add_dependencies(hpsim_tests hpsim_test_${plugin}_plugin)
 endforeach()
 
+target_include_directories(hpsim_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(hpsim_tests PRIVATE
   HPSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HPSIM_CLI_PATH="$<TARGET_FILE:hpsim_cli>"

@@ -8,28 +8,15 @@
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
 
-struct SimulationRun {
-  Model model;
-  MemoryRecorder recorder;
-  SolverStatistics statistics;
-  std::vector<double> column(const std::string& name) const {
-    for (std::size_t i = 0; i < model.outputs.size(); ++i) {
-      if (model.outputs[i].name == name) return recorder.column(i);
-    }
-    ADD_FAILURE() << "no output " << name;
-    return {};
-  }
-};
+using testing::SimulationRun;
 
 SimulationRun run_basic(const std::string& file, const LoadOptions& options = {}) {
-  SimulationRun run{load_model(std::string(HPSIM_SOURCE_DIR) + "/models/basics/" + file, options), {}, {}};
-  System system(run.model);
-  run.statistics = simulate(system, run.model.settings, run.recorder);
-  return run;
+  return testing::simulate_file("models/basics/" + file, options);
 }
 
 // Times where `values` crosses zero downwards or upwards, by linear interpolation.
@@ -144,7 +131,7 @@ namespace {
 
 TEST(RotationalDomain, TorsionalOscillatorMatchesClosedForm) {
   // J phi'' + k phi = 0 with phi(0) = 0.1 rad: phi = 0.1 cos(sqrt(k/J) t).
-  SimulationRun run{load_model_from_string(R"(
+  const SimulationRun run = testing::simulate_text(R"(
 components:
   support: {type: rotational.fixed}
   shaft: {type: rotational.spring, stiffness: 50 N*m/rad, angle0: 0.1 rad}
@@ -154,9 +141,7 @@ connections:
   - [shaft.b, flywheel.p]
 outputs: {phi: flywheel.phi, torque: support.torque}
 simulation: {t_end: 2 s, output_interval: 10 ms, rtol: 1e-9, atol: 1e-10}
-)", "torsion.yaml"), {}, {}};
-  System system(run.model);
-  simulate(system, run.model.settings, run.recorder);
+)", "torsion.yaml");
   const std::vector<double> phi = run.column("phi");
   const std::vector<double> torque = run.column("torque");
   for (std::size_t i = 0; i < phi.size(); ++i) {

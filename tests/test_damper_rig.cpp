@@ -7,20 +7,12 @@
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
 
-struct RigRun {
-  Model model;
-  MemoryRecorder recorder;
-  std::vector<double> column(const std::string& name) const {
-    for (std::size_t i = 0; i < model.outputs.size(); ++i) {
-      if (model.outputs[i].name == name) return recorder.column(i);
-    }
-    ADD_FAILURE() << "no output " << name;
-    return {};
-  }
+struct RigRun : testing::SimulationRun {
   DamperLoopMetrics loop() const {
     return analyze_damper_loop(recorder.times, column("displacement"), column("velocity"),
                                column("force"), 1.0 / 3.0, 0.34);
@@ -28,12 +20,7 @@ struct RigRun {
 };
 
 RigRun run_rig(const std::string& variant, const LoadOptions& options = {}) {
-  RigRun run{load_model(std::string(HPSIM_SOURCE_DIR) + "/models/damper_rig/" + variant + ".yaml",
-                        options),
-             {}};
-  System system(run.model);
-  simulate(system, run.model.settings, run.recorder);
-  return run;
+  return {testing::simulate_file("models/damper_rig/" + variant + ".yaml", options)};
 }
 
 TEST(DamperRig, EveryVariantRunsAndItsLoopEnergyIsConsistent) {

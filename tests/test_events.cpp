@@ -7,22 +7,14 @@
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
 
-struct EventRun {
-  Model model;
-  MemoryRecorder recorder;
-  SolverStatistics statistics;
-};
+using EventRun = testing::SimulationRun;
 
-EventRun simulate_text(const std::string& text) {
-  EventRun run{load_model_from_string(text, "events.yaml"), {}, {}};
-  System system(run.model);
-  run.statistics = simulate(system, run.model.settings, run.recorder);
-  return run;
-}
+EventRun simulate_text(const std::string& text) { return testing::simulate_text(text, "events.yaml"); }
 
 // An integrator driven by a relay on its own output: a triangle wave between 0 and 1
 // with slope +-1, switching exactly at t = 1, 2, 3, ...

@@ -9,29 +9,14 @@
 #include "framework/system.hpp"
 #include "framework/testing.hpp"
 #include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
 
-struct Result {
-  Model model;
-  MemoryRecorder recorder;
-  SolverStatistics statistics;
-  std::vector<double> column(const std::string& name) const {
-    for (std::size_t i = 0; i < model.outputs.size(); ++i) {
-      if (model.outputs[i].name == name) return recorder.column(i);
-    }
-    ADD_FAILURE() << "no output " << name;
-    return {};
-  }
-};
+using Result = testing::SimulationRun;
 
-Result simulate_text(const std::string& text) {
-  Result result{load_model_from_string(text, "hydraulic.yaml"), {}, {}};
-  System system(result.model);
-  result.statistics = simulate(system, result.model.settings, result.recorder);
-  return result;
-}
+Result simulate_text(const std::string& text) { return testing::simulate_text(text, "hydraulic.yaml"); }
 
 constexpr double kRho = 850.0;
 

@@ -11,20 +11,13 @@
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
 #include "solvers/static_equilibrium.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
 
 const std::string kModels = std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/";
 constexpr double kMs = 2100, kMus = 600, kCus = 6000, kKs = 102600, kKus = 180000, kCs = 8000;
-
-int output_index(const Model& model, const std::string& name) {
-  for (std::size_t i = 0; i < model.outputs.size(); ++i) {
-    if (model.outputs[i].name == name) return static_cast<int>(i);
-  }
-  ADD_FAILURE() << "no output " << name;
-  return 0;
-}
 
 // |A_s / Z_r| of the linear quarter car; the tyre damping acts on the hub velocity.
 double sprung_acceleration_gain(double frequency) {
@@ -43,13 +36,11 @@ TEST(QuarterCar, LinearModelMatchesTheClosedFormFrequencyResponse) {
                          {"road.amplitude", "10 mm"},
                          {"road.frequency", std::to_string(frequency)}};
     options.t_end = 24.0;
-    const Model model = load_model(kModels + "linear.yaml", options);
-    System system(model);
-    MemoryRecorder recorder;
-    simulate(system, model.settings, recorder);
+    const testing::SimulationRun run = testing::simulate_file("models/quarter_car/linear.yaml", options);
+    const MemoryRecorder& recorder = run.recorder;
     // Amplitude by projection on sin and cos over the last whole periods (t >= 12 s:
     // the transient has decayed by e^-20).
-    const int acc = output_index(model, "sprung_acc");
+    const int acc = run.output("sprung_acc");
     const double omega = 2.0 * std::numbers::pi * frequency;
     const double periods = std::floor((24.0 - 12.0) * frequency);
     const double start = 24.0 - periods / frequency;
@@ -84,13 +75,11 @@ TEST(QuarterCar, StartsAtStaticEquilibriumWithDeflectionMgOverK) {
   // Nothing moves before the first road step at 0.1 s: no drop transient.
   LoadOptions options;
   options.t_end = 0.09;
-  const Model settled = load_model(kModels + "proposed_hpd.yaml", options);
-  System settled_system(settled);
-  MemoryRecorder recorder;
-  simulate(settled_system, settled.settings, recorder);
-  const int acc = output_index(settled, "sprung_acc");
-  const int disp = output_index(settled, "sprung_disp");
-  for (const auto& row : recorder.rows) {
+  const testing::SimulationRun settled =
+      testing::simulate_file("models/quarter_car/proposed_hpd.yaml", options);
+  const int acc = settled.output("sprung_acc");
+  const int disp = settled.output("sprung_disp");
+  for (const auto& row : settled.recorder.rows) {
     EXPECT_NEAR(row[acc], 0.0, 1e-6);
     EXPECT_NEAR(row[disp], 0.0, 1e-9);
   }
@@ -129,11 +118,7 @@ TEST(QuarterCar, SameSeedSameRoadDifferentSeedDifferentRoad) {
   auto road = [&](const std::string& seed) {
     LoadOptions options = short_run;
     options.overrides = {{"seed", seed}};
-    const Model model = load_model(kModels + "linear.yaml", options);
-    System system(model);
-    MemoryRecorder recorder;
-    simulate(system, model.settings, recorder);
-    return recorder.column(output_index(model, "road"));
+    return testing::simulate_file("models/quarter_car/linear.yaml", options).column("road");
   };
   const auto first = road("1");
   EXPECT_EQ(first, road("1"));
