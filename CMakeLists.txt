@@ -43,7 +43,15 @@ target_link_libraries(hpsim_core
           SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense SUNDIALS::sunlinsolklu
           SUNDIALS::sunlinsoldense)
 
-add_executable(hpsim_cli cli/main.cpp)
+find_package(MPI COMPONENTS CXX QUIET)
+add_executable(hpsim_cli cli/main.cpp cli/batch.cpp)
+if(MPI_CXX_FOUND)
+  # `mpirun -np N hpsim batch ...` spreads a study's cases over the ranks.
+  target_link_libraries(hpsim_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(hpsim_cli PRIVATE HPSIM_WITH_MPI)
+endif()
+target_compile_definitions(hpsim_cli PRIVATE
+  HPSIM_PLOT_SCRIPT_BUILD="${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py")
 set_target_properties(hpsim_cli PROPERTIES OUTPUT_NAME hpsim
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -59,6 +67,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS hpsim_core EXPORT hpsimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hpsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES tools/hpsim_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hpsim)
 install(DIRECTORY framework solvers components DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
         FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT hpsimTargets NAMESPACE hpsim::

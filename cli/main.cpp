@@ -6,6 +6,11 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "cli/batch.hpp"
 #include "framework/csv_table.hpp"
 #include "framework/damper_loop.hpp"
 #include "framework/describe.hpp"
@@ -118,6 +123,28 @@ int command_loop(const std::string& csv_path, const std::string& period_text,
   return 0;
 }
 
+// `hpsim plot KIND ...`: the plotting tool (matplotlib), found beside the sources or in
+// <prefix>/share/hpsim; its arguments are passed on.
+int command_plot(const std::vector<std::string>& arguments) {
+  std::string script = HPSIM_PLOT_SCRIPT_BUILD;
+  if (!std::filesystem::exists(script)) {
+    const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe");
+    script = (self.parent_path().parent_path() / "share" / "hpsim" / "hpsim_plot.py").string();
+  }
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "hpsim: error: the plotting tool hpsim_plot.py is not installed\n";
+    return 2;
+  }
+  std::vector<std::string> words = {"/usr/bin/python3", script};
+  words.insert(words.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  std::cerr << "hpsim: error: cannot run /usr/bin/python3 (install python3-matplotlib)\n";
+  return 2;
+}
+
 int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
@@ -199,18 +226,44 @@ int main(int argc, char** argv) {
   loop->add_option("--velocity", velocity_column, "velocity column (velocity)");
   loop->add_option("--force", force_column, "force column (force)");
 
+  hpsim::cli::BatchOptions batch_options;
+  std::string shard;
+  CLI::App* batch = app.add_subcommand("batch", "run a study's cases in parallel, write its summary");
+  batch->add_option("study", batch_options.study, "study file (.yaml)")->required()->check(CLI::ExistingFile);
+  batch->add_option("-j,--jobs", batch_options.jobs, "cases at a time (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  batch->add_option("-o,--output", batch_options.output_directory, "results folder (default: <study>_results)");
+  batch->add_option("--shard", shard, "run only shard k of N (k/N), for job arrays; then `merge`");
+  add_plugin_option(batch);
+
+  std::string merge_study, merge_output;
+  std::vector<std::string> merge_directories;
+  CLI::App* merge = app.add_subcommand("merge", "summary of a study from the case folders of its shards");
+  merge->add_option("study", merge_study, "study file (.yaml)")->required()->check(CLI::ExistingFile);
+  merge->add_option("directories", merge_directories, "results folders of the shards")->required();
+  merge->add_option("-o,--output", merge_output, "where summary.csv and summary.md go")->required();
+
+  std::vector<std::string> plot_arguments;
+  CLI::App* plot = app.add_subcommand("plot", "figures (PNG/SVG): time, spectrum, loop, bars; see `hpsim plot --help`");
+  plot->prefix_command();
+  plot->allow_extras();
+
   // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
   const auto is_command = [&](const std::string& word) {
-    for (const CLI::App* command : {run, check, list, describe, loop}) {
+    for (const CLI::App* command : {run, check, list, describe, loop, batch, merge, plot}) {
       if (command->check_name(word)) return true;
     }
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::cerr << fmt::format("hpsim: error: unknown command '{}' (commands: run, check, list, "
-                             "describe, loop; see --help)\n",
+                             "describe, loop, batch, merge, plot; see --help)\n",
                              argv[1]);
     return 2;
+  }
+  // `plot` hands everything after it to the plotting tool, --help included.
+  if (argc > 1 && std::string(argv[1]) == "plot") {
+    return command_plot(std::vector<std::string>(argv + 2, argv + argc));
   }
   try {
     app.parse(argc, argv);
@@ -227,6 +280,23 @@ int main(int argc, char** argv) {
                                          metrics_from);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
+    if (batch->parsed()) {
+      if (!shard.empty()) {
+        const std::size_t slash = shard.find('/');
+        try {
+          batch_options.shard_index = std::stoi(shard.substr(0, slash));
+          batch_options.shard_count = std::stoi(shard.substr(slash + 1));
+        } catch (const std::exception&) {
+          batch_options.shard_count = 0;
+        }
+        if (slash == std::string::npos || batch_options.shard_count < 1 ||
+            batch_options.shard_index < 1 || batch_options.shard_index > batch_options.shard_count) {
+          throw CLI::ValidationError("--shard", fmt::format("'{}' is not k/N with 1 <= k <= N", shard));
+        }
+      }
+      return hpsim::cli::run_batch(batch_options);
+    }
+    if (merge->parsed()) return hpsim::cli::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,
                           force_column);

@@ -30,3 +30,12 @@ add_test(NAME ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
                  ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/examples/custom_component)
 set_tests_properties(ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
                      PROPERTIES TIMEOUT 600)
+
+# Batch studies end to end: summaries, determinism across -j, MPI and shards, failures,
+# plots (the bash script prints "N passed, M failed").
+add_test(NAME Batch.StudiesSummariesMpiShardsAndPlots
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch/test_batch.sh $<TARGET_FILE:hpsim_cli>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(Batch.StudiesSummariesMpiShardsAndPlots PROPERTIES TIMEOUT 600)
+add_test(NAME Plot.EveryKindAndItsErrors
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_hpsim_plot.sh ${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py)

@@ -1,0 +1,24 @@
+// `hpsim batch`: the cases of a study run in parallel (threads, MPI ranks or shards).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hpsim::cli {
+
+struct BatchOptions {
+  std::string study;
+  std::string output_directory;
+  int jobs = 0;           // 0: all cores
+  int shard_index = 0;    // 1-based; 0: no sharding
+  int shard_count = 0;
+};
+
+// Returns the exit status: 0 when every case of this process's share succeeded.
+int run_batch(const BatchOptions& options);
+
+// `hpsim merge`: the summary of a study from the case folders under `directories`.
+int run_merge(const std::string& study, const std::vector<std::string>& directories,
+              const std::string& output_directory);
+
+}  // namespace hpsim::cli

@@ -1,0 +1,85 @@
+// Studies: many runs of models, their metrics, and a summary table like the paper's.
+//
+// A study file names variants (a model file plus parameter overrides), an optional
+// sweep (every combination of the listed values), optional repeats (runs averaged
+// together, e.g. over seeds), and the metrics to compute from recorded outputs. Each
+// case runs into its own folder; the summary is built from those folders only, so a
+// study split across threads, MPI ranks or job-array shards gives the same bytes.
+// See docs/studies.md.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "framework/model.hpp"
+
+namespace hpsim {
+
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+struct MetricSpec {
+  std::string name;    // column name in the summary
+  std::string output;  // recorded output it is computed from
+  std::string statistic;  // rms mean min max peak_to_peak wk_rms wd_rms wk_vdv wd_vdv
+                          // loop_energy loop_force_mode1..4 loop_hysteresis_rebound
+                          // loop_hysteresis_compression
+  double period = 0.0;    // loop metrics: the stroke period
+  double velocity = 0.34;  // loop metrics: branch velocity
+  bool lower_is_better = true;
+};
+
+struct VariantSpec {
+  std::string name;
+  std::string model;  // path, relative to the study file's folder when not absolute
+  Overrides overrides;
+};
+
+struct StudyCase {
+  std::string name;     // folder name: variant, then sweep and repeat values
+  int variant = 0;
+  int point = 0;        // index of the sweep combination
+  int repeat = 0;
+  Overrides overrides;  // variant's, then the sweep's and the repeat's
+};
+
+struct Study {
+  std::string name;
+  std::string file;
+  std::vector<VariantSpec> variants;
+  int baseline = 0;
+  std::vector<std::pair<std::string, std::vector<std::string>>> sweep;
+  std::pair<std::string, std::vector<std::string>> repeats;  // empty name: none
+  std::vector<MetricSpec> metrics;
+  std::optional<double> t_end;
+  double metrics_from = 0.0;
+
+  std::vector<StudyCase> cases() const;
+  int points() const;
+  std::string point_label(int point) const;  // "" without a sweep
+  std::string model_path(const VariantSpec& variant) const;
+};
+
+// Throws ModelError (file:line:column) for any error in the study file.
+Study load_study(const std::string& path);
+
+struct CaseResult {
+  bool ok = false;
+  std::string error;
+  std::vector<double> values;  // one per metric
+  std::vector<std::string> units;
+};
+
+// Runs `study_case`, writing DIR/cases/<name>/{result.csv, result.units.csv, metrics.csv}
+// (or error.txt). Never throws for a failing model: the failure is the result.
+CaseResult run_case(const Study& study, const StudyCase& study_case, const std::string& directory);
+// A case's result read back from its folder; std::nullopt if it has not run.
+std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_case,
+                                    const std::string& directory);
+// summary.csv and summary.md from the case folders under each of `directories`.
+// Returns the number of cases missing or failed.
+int write_summary(const Study& study, const std::vector<std::string>& directories,
+                  const std::string& output_directory);
+
+}  // namespace hpsim

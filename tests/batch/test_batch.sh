@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Batch studies: the summary, its determinism across -j, MPI ranks and shards, failure
+# isolation, and plots. Usage: test_batch.sh HPSIM SOURCE_DIR
+set -uo pipefail
+hpsim="$1"
+source_dir="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+check() {  # description, command...
+  local description="$1"
+  shift
+  if "$@" > "$work/last.log" 2>&1; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAILED: $description"
+    sed 's/^/    /' "$work/last.log" | tail -n 20
+  fi
+}
+study="$source_dir/models/studies/table1_quarter_car.yaml"
+
+check "batch -j 1 runs the study" "$hpsim" batch "$study" -j 1 -o "$work/j1"
+check "batch -j 2 runs the study" "$hpsim" batch "$study" -j 2 -o "$work/j2"
+check "summary.csv is the same with -j 1 and -j 2" cmp "$work/j1/summary.csv" "$work/j2/summary.csv"
+check "summary.md is the same with -j 1 and -j 2" cmp "$work/j1/summary.md" "$work/j2/summary.md"
+check "each case has its CSV and metrics" test -s "$work/j1/cases/proposed/result.csv" -a -s "$work/j1/cases/proposed/metrics.csv"
+check "the summary has the improvement columns" grep -q "improvement_proposed_vs_hydro_pneumatic_pct" "$work/j1/summary.csv"
+# The summary's RMS equals `hpsim run --metrics` for the same model.
+rms_run=$("$hpsim" run "$source_dir/models/quarter_car/proposed_hpd.yaml" -o "$work/single.csv" --metrics -q \
+          | awk -F'|' '$2 ~ /^ sprung_acc / {gsub(/ /, "", $4); print $4}')
+rms_batch=$(awk -F, '$1 == "sprung_acceleration" {print $5}' "$work/j1/summary.csv")
+check "batch RMS equals run --metrics ($rms_batch vs $rms_run)" \
+  awk -v a="$rms_batch" -v b="$rms_run" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-5 * b) }'
+
+# Shards of a job array, merged, give the same summary.
+check "shard 1/2" "$hpsim" batch "$study" --shard 1/2 -o "$work/shard1"
+check "shard 2/2" "$hpsim" batch "$study" --shard 2/2 -o "$work/shard2"
+check "merge the shards" "$hpsim" merge "$study" "$work/shard1" "$work/shard2" -o "$work/merged"
+check "merged summary equals the single-process one" cmp "$work/j1/summary.csv" "$work/merged/summary.csv"
+check "a bad shard is refused" bash -c "! '$hpsim' batch '$study' --shard 3/2 -o '$work/bad' 2>/dev/null"
+
+# MPI ranks share the cases; rank 0 writes the same summary.
+if command -v mpirun > /dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  check "mpirun -np 2 batch" mpirun -np 2 --oversubscribe "$hpsim" batch "$study" -o "$work/mpi"
+  check "MPI summary equals the single-process one" cmp "$work/j1/summary.csv" "$work/mpi/summary.csv"
+else
+  echo "FAILED: mpirun is not installed"
+  failed=$((failed + 1))
+fi
+
+# A failing case is reported, does not stop the others, and sets the exit status.
+"$hpsim" batch "$source_dir/tests/batch/failing_study.yaml" -j 2 -o "$work/failing" > "$work/failing.log" 2>&1
+status=$?
+check "a failing study exits non-zero" test "$status" -ne 0
+check "the good cases ran" test -s "$work/failing/cases/good__spring.stiffness_400N_m/metrics.csv"
+check "the bad parameter is named" grep -q "out of bounds" "$work/failing/cases/bad_parameter__spring.stiffness_100N_m/error.txt"
+check "the summary lists the failures" grep -q "Cases without results" "$work/failing/summary.md"
+
+# Plots of the study and of its runs.
+check "bar chart of the summary" "$hpsim" plot bars "$work/j1/summary.csv" -o "$work/bars.png"
+check "time responses across variants" "$hpsim" plot time "$work/j1/cases/hydraulic/result.csv" \
+  "$work/j1/cases/proposed/result.csv" --outputs sprung_acc susp_travel -o "$work/time.svg"
+check "PSD of sprung acceleration" "$hpsim" plot spectrum "$work/j1/cases/hydraulic/result.csv" \
+  "$work/j1/cases/proposed/result.csv" --outputs sprung_acc --fmax 20 -o "$work/psd.png"
+check "figures are non-trivial" bash -c "test \$(stat -c %s '$work/bars.png') -gt 5000 -a \$(stat -c %s '$work/psd.png') -gt 5000 && grep -q '<svg' '$work/time.svg'"
+check "a bad plot request fails cleanly" bash -c "! '$hpsim' plot time '$work/j1/cases/hydraulic/result.csv' --outputs nothing -o '$work/none.png' 2>/dev/null && test ! -e '$work/none.png'"
+
+echo "$passed passed, $failed failed"
+test "$failed" -eq 0

@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Smoke test of tools/hpsim_plot.py: every subcommand to PNG and SVG on synthetic CSVs,
+# and the error cases (exit 2, one-line message, no output file left behind).
+# Usage: tests/plot/test_hpsim_plot.sh path/to/hpsim_plot.py
+set -euo pipefail
+plot="${1:?usage: $0 path/to/hpsim_plot.py}"
+python="${PYTHON:-/usr/bin/python3}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+pass() { passed=$((passed + 1)); }
+fail() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
+
+# --- synthetic hpsim-style results (1 kHz, header "time,...", units sidecars) ---
+awk 'BEGIN { print "time,x,acc"; pi = atan2(0, -1)
+  for (i = 0; i <= 4000; i++) { t = i / 1000; printf "%.6g,%.9g,%.9g\n", t, 0.01 * sin(2*pi*3*t), -0.01*(2*pi*3)^2 * sin(2*pi*3*t) } }' \
+  > "$work/sine.csv"
+printf 'name,unit\ntime,s\nx,m\nacc,m/s^2\n' > "$work/sine.units.csv"
+awk 'BEGIN { print "time,x,acc"; pi = atan2(0, -1)
+  for (i = 0; i <= 4000; i++) { t = i / 1000; e = exp(-0.8 * t)
+    printf "%.6g,%.9g,%.9g\n", t, 0.01 * e * sin(2*pi*5*t), -0.01 * e * (2*pi*5)^2 * sin(2*pi*5*t) } }' \
+  > "$work/damped.csv"   # no sidecar: labels without units must work too
+awk 'BEGIN { print "time,displacement,velocity,force"; pi = atan2(0, -1); w = 2*pi*3
+  for (i = 0; i <= 2000; i++) { t = i / 1000; z = 0.025 * sin(w*t); v = 0.025 * w * cos(w*t)
+    f = (v > 0 ? 30000 : 12000) * v + 2e5 * z; printf "%.6g,%.9g,%.9g,%.9g\n", t, z, v, f } }' \
+  > "$work/loop.csv"
+printf 'name,unit\ntime,s\ndisplacement,m\nvelocity,m/s\nforce,N\n' > "$work/loop.units.csv"
+awk 'BEGIN { print "metric,unit,hydraulic,hydro_pneumatic,proposed_hpd,improvement_proposed_hpd_pct"
+  print "sprung_acc_rms,m/s^2,1.23,1.10,0.95,22.8"; print "tyre_load_rms,N,812,790,701,13.7"
+  print "susp_travel_rms,m,0.0121,0.0113,0.0109,9.9" }' > "$work/summary.csv"
+printf 'metric,unit,improvement_a_pct\nm,1,5\n' > "$work/only_improvements.csv"
+# Guard the generators: a flat signal would still make a "valid" (blank) figure.
+for f in sine damped loop; do
+  if awk -F, 'NR > 1 && ($2 > 0.005 || $2 < -0.005) { found = 1 } END { exit !found }' "$work/$f.csv"; then
+    pass
+  else
+    fail "generator: $f.csv column 2 is flat"
+  fi
+done
+
+# expect_figure NAME ARGS...: runs the tool to $work/out/NAME and checks the file.
+expect_figure() {
+  local name="$1"; shift
+  local out="$work/out/$name" rc=0
+  "$python" "$plot" "$@" -o "$out" 2> "$work/stderr" || rc=$?
+  if [[ $rc -ne 0 ]]; then fail "$name: exit $rc: $(cat "$work/stderr")"; return; fi
+  if [[ ! -f "$out" ]]; then fail "$name: not written"; return; fi
+  case "$name" in
+    *.png)
+      if [[ $(stat -c %s "$out") -le 5120 ]]; then fail "$name: only $(stat -c %s "$out") bytes"; return; fi
+      if [[ $(head -c 8 "$out" | od -An -tx1 | tr -d ' \n') != 89504e470d0a1a0a ]]; then
+        fail "$name: no PNG signature"; return
+      fi ;;
+    *.svg)
+      if ! grep -q "<svg" "$out"; then fail "$name: no <svg element"; return; fi ;;
+  esac
+  pass
+}
+
+# expect_error WHAT ARGS...: the tool must exit 2 with one "hpsim plot: error:" line
+# and leave no output file (nor a temporary) in $work/err.
+expect_error() {
+  local what="$1"; shift
+  local rc=0
+  "$python" "$plot" "$@" 2> "$work/stderr" > /dev/null || rc=$?
+  if [[ $rc -ne 2 ]]; then fail "$what: exit $rc, expected 2"; return; fi
+  if [[ $(wc -l < "$work/stderr") -ne 1 ]] || ! grep -q '^hpsim plot: error: ' "$work/stderr"; then
+    fail "$what: stderr is not one 'hpsim plot: error:' line: $(cat "$work/stderr")"; return
+  fi
+  if [[ -n $(ls -A "$work/err") ]]; then fail "$what: left files: $(ls -A "$work/err")"; return; fi
+  pass
+}
+
+mkdir -p "$work/out" "$work/err"
+for ext in png svg; do
+  expect_figure "time.$ext" time "$work/sine.csv" "$work/damped.csv" --outputs x acc \
+    --labels sine "damped sine" --from 0.5 --to 3 --title "Synthetic time responses"
+  expect_figure "psd.$ext" spectrum "$work/sine.csv" "$work/damped.csv" --outputs acc x --fmax 20
+  expect_figure "fft.$ext" spectrum "$work/sine.csv" "$work/damped.csv" --outputs x --method fft --from 1
+  expect_figure "loop.$ext" loop "$work/loop.csv" --period 0.3333
+  expect_figure "bars.$ext" bars "$work/summary.csv" --metrics sprung_acc_rms tyre_load_rms
+done
+expect_figure "loop_all.png" loop "$work/loop.csv" --force force --velocity velocity --displacement displacement
+expect_figure "bars_all.png" bars "$work/summary.csv" --title "All metrics"
+# Successful runs leave only their figures (temporaries are renamed into place).
+if [[ $(ls -A "$work/out" | grep -cv '\.\(png\|svg\)$') -eq 0 ]]; then pass; else fail "stray files in out/"; fi
+
+e="$work/err/fig.png"
+expect_error "missing file" time "$work/nope.csv" --outputs x -o "$e"
+expect_error "unknown column" time "$work/sine.csv" --outputs nope -o "$e"
+if grep -q 'available: x, acc' "$work/stderr"; then pass; else fail "unknown column: available columns not listed"; fi
+expect_error "unknown loop column" loop "$work/loop.csv" --force drag -o "$e"
+expect_error "unknown metric" bars "$work/summary.csv" --metrics nope -o "$e"
+expect_error "improvement columns are not variants" bars "$work/only_improvements.csv" -o "$e"
+expect_error "bad method" spectrum "$work/sine.csv" --outputs x --method wavelet -o "$e"
+expect_error "unknown option" time "$work/sine.csv" --outputs x --colour red -o "$e"
+expect_error "unknown kind" histogram "$work/sine.csv" -o "$e"
+expect_error "no kind"
+expect_error "missing --outputs" time "$work/sine.csv" -o "$e"
+expect_error "missing -o" time "$work/sine.csv" --outputs x
+expect_error "non-numeric --from" time "$work/sine.csv" --outputs x --from soon -o "$e"
+expect_error "empty window" time "$work/sine.csv" --outputs x --from 10 -o "$e"
+expect_error "inverted window" spectrum "$work/sine.csv" --outputs x --from 3 --to 1 -o "$e"
+expect_error "bad extension" time "$work/sine.csv" --outputs x -o "$work/err/fig.pdf"
+expect_error "labels count" time "$work/sine.csv" "$work/damped.csv" --outputs x --labels one -o "$e"
+expect_error "negative period" loop "$work/loop.csv" --period -1 -o "$e"
+expect_error "missing directory" time "$work/sine.csv" --outputs x -o "$work/err/no/such/fig.png"
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]

@@ -1,0 +1,393 @@
+#!/usr/bin/python3
+"""Plots hpsim results (CSV files written by `hpsim run`) with matplotlib.
+
+Called by the C++ CLI as `/usr/bin/python3 tools/hpsim_plot.py <kind> ...`:
+
+  time     CSV... --outputs NAME... -o FIG [--labels L...] [--from T] [--to T]
+  spectrum CSV... --outputs NAME... -o FIG [--method psd|fft] [--from T] [--to T] [--fmax HZ]
+  loop     CSV... -o FIG [--displacement COL] [--velocity COL] [--force COL] [--period T]
+  bars     SUMMARY.csv -o FIG [--metrics NAME...]
+
+Every kind also takes --title TEXT. FIG ends in .png or .svg. Units come from the
+sidecar X.units.csv next to X.csv when it exists. Any error prints one line
+"hpsim plot: error: ..." to stderr and exits with status 2, leaving no figure behind.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display: the CLI runs us headless
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+PROG = "hpsim plot"
+FORMATS = (".png", ".svg")
+
+
+class PlotError(Exception):
+    """A user-facing error: reported as one line, exit status 2."""
+
+
+class Run:
+    """One hpsim CSV file: its columns as arrays, their units and a legend label."""
+
+    def __init__(self, path, label=None):
+        self.path = path
+        self.label = label or os.path.splitext(os.path.basename(path))[0]
+        self.names, self.data = read_table(path)
+        self.units = read_units(path)
+        if self.names[0] != "time":
+            raise PlotError(f"{path}: first column is '{self.names[0]}', expected 'time'")
+
+    def column(self, name):
+        if name not in self.names:
+            raise PlotError(f"{self.path}: no column '{name}' (available: {', '.join(self.names[1:])})")
+        return self.data[:, self.names.index(name)]
+
+    def unit(self, name):
+        """The column's unit, '' when unknown or dimensionless (hpsim writes '1')."""
+        unit = self.units.get(name, "")
+        return "" if unit == "1" else unit
+
+    def window(self, start=None, end=None):
+        """Row mask for start <= time <= end; an empty window is an error."""
+        t = self.data[:, 0]
+        mask = np.ones(len(t), bool)
+        if start is not None:
+            mask &= t >= start
+        if end is not None:
+            mask &= t <= end
+        if mask.sum() < 2:
+            raise PlotError(f"{self.path}: empty window: fewer than 2 samples in "
+                            f"[{-np.inf if start is None else start:g}, {np.inf if end is None else end:g}] s "
+                            f"(file covers [{t[0]:g}, {t[-1]:g}] s)")
+        return mask
+
+
+def labelled(name, unit):
+    """'name [unit]', or just 'name' without a unit."""
+    return f"{name} [{unit}]" if unit else name
+
+
+def axis_label(runs, name):
+    """Label with the unit of the first run that knows it (some may lack a sidecar)."""
+    return labelled(name, common_unit(runs, name))
+
+
+def common_unit(runs, name):
+    return next((run.unit(name) for run in runs if run.unit(name)), "")
+
+
+def read_table(path):
+    """Reads a header line plus numeric rows into (names, 2-D float array)."""
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as error:
+        raise PlotError(f"cannot read '{path}': {error.strerror}") from None
+    rows = [row for row in rows if row]  # tolerate a trailing blank line
+    if len(rows) < 2:
+        raise PlotError(f"{path}: no data rows")
+    names = [name.strip() for name in rows[0]]
+    values = np.empty((len(rows) - 1, len(names)))
+    for number, row in enumerate(rows[1:], start=2):
+        if len(row) != len(names):
+            raise PlotError(f"{path}:{number}: {len(row)} fields, header has {len(names)}")
+        try:
+            values[number - 2] = [float(field) for field in row]
+        except ValueError:
+            raise PlotError(f"{path}:{number}: non-numeric value") from None
+    return names, values
+
+
+def read_units(csv_path):
+    """The 'name,unit' sidecar (same naming rule as hpsim's recorder); {} if absent."""
+    base = csv_path[:-4] if csv_path.endswith(".csv") else csv_path
+    try:
+        with open(base + ".units.csv", newline="") as handle:
+            return {row[0]: row[1] for row in csv.reader(handle) if len(row) >= 2 and row != ["name", "unit"]}
+    except OSError:
+        return {}
+
+
+def load_runs(paths, labels):
+    if labels is not None and len(labels) != len(paths):
+        raise PlotError(f"--labels: {len(labels)} given for {len(paths)} CSV files")
+    return [Run(path, labels[i] if labels else None) for i, path in enumerate(paths)]
+
+
+def check_output(path):
+    """Fails early (before any work) on an unsupported extension or missing directory."""
+    extension = os.path.splitext(path)[1].lower()
+    if extension not in FORMATS:
+        raise PlotError(f"output '{path}': unsupported extension '{extension}' (use .png or .svg)")
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise PlotError(f"output '{path}': directory '{directory}' does not exist")
+
+
+def save_figure(figure, path, title):
+    """Writes to a temporary file in the target's directory, then renames it into
+    place, so readers never see a half-written figure."""
+    figure.suptitle(title)
+    figure.tight_layout()
+    extension = os.path.splitext(path)[1].lower()
+    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=extension,
+                                         dir=os.path.dirname(os.path.abspath(path)))
+    os.close(handle)
+    try:
+        figure.savefig(temporary, dpi=100, format=extension[1:])
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp creates 0600; give normal permissions
+        os.replace(temporary, path)
+    except BaseException as error:
+        os.unlink(temporary)
+        if isinstance(error, OSError):
+            raise PlotError(f"cannot write '{path}': {error.strerror or error}") from None
+        raise
+    finally:
+        plt.close(figure)
+
+
+def subplot_grid(count, width=9.0, height=2.8, columns=1):
+    """A figure with `count` axes in a grid; unused cells are hidden."""
+    rows = math.ceil(count / columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(width, 1.0 + height * rows), squeeze=False)
+    for axis in axes.flat[count:]:
+        axis.set_visible(False)
+    return figure, list(axes.flat[:count])
+
+
+def plot_time(args):
+    """Time responses: one subplot per output, one line per run."""
+    runs = load_runs(args.csv, args.labels)
+    figure, axes = subplot_grid(len(args.outputs))
+    for axis, name in zip(axes, args.outputs):
+        for run in runs:
+            mask = run.window(args.start, args.end)
+            axis.plot(run.column("time")[mask], run.column(name)[mask], label=run.label)
+        axis.set_ylabel(axis_label(runs, name))
+        axis.set_title(name)
+    axes[-1].set_xlabel("time [s]")  # hpsim writes SI
+    finish_axes(axes)
+    save_figure(figure, args.output, args.title or "Time response")
+
+
+def uniform_samples(run, name, mask):
+    """Signal and sample rate of a window; the last step may be short (t_end need not
+    be a multiple of the output interval), anything else non-uniform is an error."""
+    t, x = run.column("time")[mask], run.column(name)[mask]
+    steps = np.diff(t)
+    step = float(np.median(steps))
+    if len(steps) > 1 and steps[-1] < step * 0.99:
+        t, x, steps = t[:-1], x[:-1], steps[:-1]
+    if step <= 0 or np.any(np.abs(steps - step) > 0.01 * step):
+        raise PlotError(f"{run.path}: samples are not uniformly spaced (needed for a spectrum)")
+    if len(x) < 16:
+        raise PlotError(f"{run.path}: only {len(x)} samples in the window, need at least 16 for a spectrum")
+    if not np.all(np.isfinite(x)):
+        raise PlotError(f"{run.path}: column '{name}' has non-finite values in the window")
+    return x, 1.0 / step
+
+
+def welch_psd(x, fs):
+    """One-sided PSD by Welch's method: Hann window, 50 % overlap, segments of the power
+    of two nearest n/8 (variance reduction vs. resolution), mean removed per segment."""
+    length = min(2 ** round(math.log2(max(len(x) / 8, 8))), len(x))
+    window = np.hanning(length + 1)[:-1]  # periodic Hann, as for spectral analysis
+    starts = range(0, len(x) - length + 1, length // 2)
+    segments = np.array([x[s:s + length] - x[s:s + length].mean() for s in starts])
+    power = np.abs(np.fft.rfft(segments * window, axis=1)) ** 2
+    psd = power.mean(axis=0) / (fs * np.sum(window ** 2))
+    psd[1:-1 if length % 2 == 0 else None] *= 2  # fold negative frequencies (not DC/Nyquist)
+    return np.fft.rfftfreq(length, 1.0 / fs), psd
+
+
+def fft_magnitude(x, fs):
+    """Single-sided amplitude spectrum, scaled so a sine of amplitude A peaks near A."""
+    spectrum = np.abs(np.fft.rfft(x - x.mean())) / len(x)
+    spectrum[1:-1 if len(x) % 2 == 0 else None] *= 2
+    return np.fft.rfftfreq(len(x), 1.0 / fs), spectrum
+
+
+def psd_unit(unit):
+    """unit^2/Hz, parenthesised when the unit is compound (m/s^2 -> (m/s^2)^2/Hz)."""
+    if not unit:
+        return "1/Hz"
+    return f"({unit})^2/Hz" if any(c in unit for c in "/*^ ") else f"{unit}^2/Hz"
+
+
+def plot_spectrum(args):
+    """Frequency responses: PSD (log y) or FFT magnitude, one subplot per output."""
+    runs = load_runs(args.csv, args.labels)
+    figure, axes = subplot_grid(len(args.outputs))
+    for axis, name in zip(axes, args.outputs):
+        for run in runs:
+            x, fs = uniform_samples(run, name, run.window(args.start, args.end))
+            f, y = (welch_psd if args.method == "psd" else fft_magnitude)(x, fs)
+            keep = (f > 0) & (f <= (args.fmax if args.fmax else np.inf))  # DC is 0 after mean removal
+            axis.plot(f[keep], y[keep], label=run.label)
+        if args.method == "psd":
+            axis.set_yscale("log")
+            axis.set_ylabel("PSD " + labelled(name, psd_unit(common_unit(runs, name))))
+        else:
+            axis.set_ylabel("|FFT| " + axis_label(runs, name))
+        axis.set_title(name)
+    axes[-1].set_xlabel("frequency [Hz]")
+    finish_axes(axes)
+    default = "Power spectral density (Welch)" if args.method == "psd" else "Single-sided FFT magnitude"
+    save_figure(figure, args.output, args.title or default)
+
+
+def plot_loop(args):
+    """Damper F-V and F-D loops over the last --period seconds of each run."""
+    runs = load_runs(args.csv, args.labels)
+    figure, (fv, fd) = subplot_grid(2, width=11, height=4.2, columns=2)
+    for run in runs:
+        t = run.column("time")
+        mask = run.window(t[-1] - args.period if args.period else None, None)
+        force = run.column(args.force)[mask]
+        fv.plot(run.column(args.velocity)[mask], force, label=run.label)
+        fd.plot(run.column(args.displacement)[mask], force, label=run.label)
+    fv.set(title="Force-velocity", xlabel=axis_label(runs, args.velocity))
+    fd.set(title="Force-displacement", xlabel=axis_label(runs, args.displacement))
+    for axis in (fv, fd):
+        axis.set_ylabel(axis_label(runs, args.force))
+    finish_axes([fv, fd])
+    span = f"last {args.period:g} s" if args.period else "whole run"
+    save_figure(figure, args.output, args.title or f"Damper loops ({span})")
+
+
+def plot_bars(args):
+    """Study summary: one subplot per metric, one bar per variant, values on the bars."""
+    try:
+        with open(args.summary, newline="") as handle:
+            rows = [row for row in csv.reader(handle) if row]
+    except OSError as error:
+        raise PlotError(f"cannot read '{args.summary}': {error.strerror}") from None
+    if len(rows) < 2 or rows[0][:2] != ["metric", "unit"]:
+        raise PlotError(f"{args.summary}: expected a header 'metric,unit,<variants>...' and data rows")
+    header = rows[0]
+    # improvement_<variant>_pct columns are derived percentages, not variants.
+    variants = [i for i, name in enumerate(header[2:], 2)
+                if not (name.startswith("improvement_") and name.endswith("_pct"))]
+    if not variants:
+        raise PlotError(f"{args.summary}: no variant columns")
+    table = {row[0]: row for row in rows[1:]}
+    metrics = args.metrics or list(table)
+    for metric in metrics:
+        if metric not in table:
+            raise PlotError(f"{args.summary}: no metric '{metric}' (available: {', '.join(table)})")
+    figure, axes = subplot_grid(len(metrics), width=4.2 * min(3, len(metrics)), height=3.4,
+                                columns=min(3, len(metrics)))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for axis, metric in zip(axes, metrics):
+        row = table[metric]
+        try:  # an empty cell is a missing value: no bar, labelled n/a
+            values = [float(row[i]) if i < len(row) and row[i].strip() else math.nan for i in variants]
+        except ValueError:
+            raise PlotError(f"{args.summary}: metric '{metric}' has a non-numeric value") from None
+        names = [header[i] for i in variants]
+        # A NaN bar would drop its category from the axis; draw it as 0 labelled n/a.
+        heights = [0.0 if math.isnan(v) else v for v in values]
+        bars = axis.bar(names, heights, color=[colors[k % len(colors)] for k in range(len(names))])
+        axis.bar_label(bars, labels=["n/a" if math.isnan(v) else f"{v:.3g}" for v in values], fontsize=8)
+        axis.margins(y=0.15)  # headroom so the value labels stay inside the axes
+        axis.set_title(metric)
+        axis.set_ylabel(labelled(metric, "" if row[1] == "1" else row[1]))
+        axis.tick_params(axis="x", labelrotation=30)
+        axis.grid(axis="y", alpha=0.3)
+    save_figure(figure, args.output, args.title or f"Study summary: {os.path.basename(args.summary)}")
+
+
+def finish_axes(axes):
+    for axis in axes:
+        axis.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)  # runs share colours across subplots: one legend suffices
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with hpsim's one-line error format (and its exit status 2)."""
+
+    def error(self, message):
+        raise PlotError(message)
+
+
+def build_parser():
+    parser = Parser(prog=PROG, description="Plot hpsim CSV results (PNG or SVG).")
+    kinds = parser.add_subparsers(dest="kind", required=True, metavar="KIND", parser_class=Parser)
+
+    def common(sub, many=True):
+        if many:
+            sub.add_argument("csv", nargs="+", metavar="CSV", help="hpsim result files (one per run)")
+            sub.add_argument("--labels", nargs="+", metavar="L", help="legend labels (default: file stems)")
+        sub.add_argument("-o", "--output", required=True, metavar="FIG", help="output figure (.png or .svg)")
+        sub.add_argument("--title", help="figure title")
+
+    sub = kinds.add_parser("time", help="time responses of outputs across runs")
+    common(sub)
+    sub.add_argument("--outputs", nargs="+", required=True, metavar="NAME", help="columns to plot")
+    sub.add_argument("--from", dest="start", type=float, metavar="T", help="start time [s]")
+    sub.add_argument("--to", dest="end", type=float, metavar="T", help="end time [s]")
+    sub.set_defaults(run=plot_time)
+
+    sub = kinds.add_parser("spectrum", help="PSD (Welch) or FFT magnitude of outputs")
+    common(sub)
+    sub.add_argument("--outputs", nargs="+", required=True, metavar="NAME", help="columns to analyse")
+    sub.add_argument("--method", choices=("psd", "fft"), default="psd", help="default: psd")
+    sub.add_argument("--from", dest="start", type=float, metavar="T", help="start time [s] (skip transients)")
+    sub.add_argument("--to", dest="end", type=float, metavar="T", help="end time [s]")
+    sub.add_argument("--fmax", type=float, metavar="HZ", help="highest frequency shown")
+    sub.set_defaults(run=plot_spectrum)
+
+    sub = kinds.add_parser("loop", help="damper force-velocity and force-displacement loops")
+    common(sub)
+    sub.add_argument("--displacement", default="displacement", metavar="COL")
+    sub.add_argument("--velocity", default="velocity", metavar="COL")
+    sub.add_argument("--force", default="force", metavar="COL")
+    sub.add_argument("--period", type=float, metavar="T", help="plot the last T seconds (default: all)")
+    sub.set_defaults(run=plot_loop)
+
+    sub = kinds.add_parser("bars", help="bar chart of a study summary CSV")
+    sub.add_argument("summary", metavar="SUMMARY.csv")
+    common(sub, many=False)
+    sub.add_argument("--metrics", nargs="+", metavar="NAME", help="metrics to show (default: all)")
+    sub.set_defaults(run=plot_bars)
+    return parser
+
+
+def validate(args):
+    """Option checks argparse cannot express; run before reading any data."""
+    check_output(args.output)
+    flags = {"start": "--from", "end": "--to", "fmax": "--fmax", "period": "--period"}
+    for option, flag in flags.items():
+        value = getattr(args, option, None)
+        if value is not None and not math.isfinite(value):
+            raise PlotError(f"{flag}: must be finite")
+    if getattr(args, "start", None) is not None and getattr(args, "end", None) is not None \
+            and args.start >= args.end:
+        raise PlotError(f"--from {args.start:g} must be less than --to {args.end:g}")
+    for option in ("fmax", "period"):
+        if getattr(args, option, None) is not None and getattr(args, option) <= 0:
+            raise PlotError(f"--{option}: must be positive")
+
+
+def main(argv=None):
+    try:
+        args = build_parser().parse_args(argv)
+        validate(args)
+        args.run(args)
+    except PlotError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
