@@ -115,10 +115,19 @@ def read_units(csv_path):
         return {}
 
 
+def default_labels(paths):
+    """File stems, or the folders' names when the stems are all alike (a study's cases
+    are all called result.csv)."""
+    stems = [os.path.splitext(os.path.basename(path))[0] for path in paths]
+    if len(set(stems)) == len(stems):
+        return stems
+    return [os.path.basename(os.path.dirname(os.path.abspath(path))) for path in paths]
+
+
 def load_runs(paths, labels):
     if labels is not None and len(labels) != len(paths):
         raise PlotError(f"--labels: {len(labels)} given for {len(paths)} CSV files")
-    return [Run(path, labels[i] if labels else None) for i, path in enumerate(paths)]
+    return [Run(path, label) for path, label in zip(paths, labels or default_labels(paths))]
 
 
 def check_output(path):
@@ -326,7 +335,7 @@ def build_parser():
     def common(sub, many=True):
         if many:
             sub.add_argument("csv", nargs="+", metavar="CSV", help="hpsim result files (one per run)")
-            sub.add_argument("--labels", nargs="+", metavar="L", help="legend labels (default: file stems)")
+            sub.add_argument("--labels", nargs="+", metavar="L", help="legend labels (default: file stems, or folder names if the stems repeat)")
         sub.add_argument("-o", "--output", required=True, metavar="FIG", help="output figure (.png or .svg)")
         sub.add_argument("--title", help="figure title")
 
