@@ -127,6 +127,7 @@ struct VariableSpec {
   double start = 0.0;    // fixed start of a differential variable, guess of an algebraic one
   double nominal = 1.0;  // typical magnitude: scales the absolute tolerance
   bool free_at_rest = false;  // a deflection the static-equilibrium solve may change
+  bool kinetic = false;       // a velocity whose equation is a force or torque balance
 };
 
 struct NamedSpec {
@@ -210,6 +211,9 @@ class Builder {
   // Marks a deflection (a spring's extension, a tyre's compression) that the
   // static-equilibrium solve sets so the model starts at rest under its loads.
   void free_at_rest(VarId var) { declaration_.variables.at(var.index).free_at_rest = true; }
+  // Marks a velocity whose equation is a force (torque) balance, like a mass's net: the
+  // static-equilibrium solve holds it and enforces that balance.
+  void kinetic(VarId var) { declaration_.variables.at(var.index).kinetic = true; }
   ObservableId observable(const std::string& name, const std::string& unit,
                           const std::string& description);
   ModeId mode(const std::string& name, double initial, const std::string& description);

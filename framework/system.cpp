@@ -106,6 +106,7 @@ void System::build_nets() {
     differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
     variable_slot_.push_back(-1);
     free_at_rest_.push_back(false);
+    kinetic_.push_back(false);
   }
 }
 
@@ -188,6 +189,7 @@ void System::build_slots() {
       differential_.push_back(variable.differential ? 1.0 : 0.0);
       variable_slot_.push_back(static_cast<int>(c));
       free_at_rest_.push_back(variable.free_at_rest);
+      kinetic_.push_back(variable.kinetic);
     }
     slot.direct_layout = slot.layout;
     for (std::size_t p = 0; p < declaration.ports.size(); ++p) {

@@ -43,6 +43,8 @@ class System {
   Domain net_domain(int index) const { return nets_[index].domain; }
   // True for deflections the static-equilibrium solve may change.
   bool free_at_rest(int index) const { return free_at_rest_[index]; }
+  // True for internal velocities whose equation is a force or torque balance.
+  bool kinetic(int index) const { return kinetic_[index]; }
   std::string variable_owner(int index) const;
 
   // Residual at (t, y, y'). Returns false if a component produced a non-finite value;
@@ -118,6 +120,7 @@ class System {
   std::vector<double> start_y_, start_yp_, differential_, nominal_;
   std::vector<int> variable_slot_;  // owning component of each unknown; -1 for a net
   std::vector<bool> free_at_rest_;
+  std::vector<bool> kinetic_;
   std::vector<std::int64_t> column_starts_, row_indices_;
   std::vector<double> modes_;
   int num_zero_crossings_ = 0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -173,7 +174,8 @@ Eigen::MatrixXd ComponentHarness::finite_difference_jacobian(double cj) const {
   // Perturbs entry `index` of `perturbed` (values or rates) and adds the difference quotient.
   auto column = [&](std::vector<double>& perturbed, std::size_t index, double weight, int col) {
     const double original = perturbed[index];
-    const double step = 1e-6 * std::max(std::fabs(original), nominal_[index]);
+    // About the cube root of the machine epsilon: the best step of a central difference.
+    const double step = 6e-6 * std::max(std::fabs(original), nominal_[index]);
     perturbed[index] = original + step;
     const std::vector<double> plus = residual_at(values, rates);
     perturbed[index] = original - step;
@@ -197,9 +199,18 @@ double ComponentHarness::jacobian_error() const {
     const Eigen::MatrixXd approximate = finite_difference_jacobian(cj);
     for (int row = 0; row < exact.rows(); ++row) {
       const double row_scale = 1e-6 * approximate.row(row).cwiseAbs().maxCoeff() + 1e-300;
+      // The size of the terms summed in this row, and from it the roundoff of a
+      // difference quotient over each column's step.
+      double term_size = 0.0;
       for (int col = 0; col < exact.cols(); ++col) {
+        const double size = std::max(std::max(std::fabs(y[col]), std::fabs(yp[col])), nominal_[col]);
+        term_size = std::max(term_size, std::fabs(approximate(row, col)) * size);
+      }
+      for (int col = 0; col < exact.cols(); ++col) {
+        const double step = 6e-6 * std::max(std::fabs(y[col]), nominal_[col]);
+        const double roundoff = 100.0 * std::numeric_limits<double>::epsilon() * term_size / step;
         const double error =
-            std::fabs(exact(row, col) - approximate(row, col)) /
+            std::max(0.0, std::fabs(exact(row, col) - approximate(row, col)) - roundoff) /
             (std::fabs(approximate(row, col)) + row_scale);
         worst = std::max(worst, error);
       }

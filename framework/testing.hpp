@@ -48,8 +48,9 @@ class ComponentHarness {
   Eigen::MatrixXd jacobian(double cj) const;
   // The same by central differences.
   Eigen::MatrixXd finite_difference_jacobian(double cj) const;
-  // max |J - J_fd| / (|J_fd| + row scale), over both cj = 0 and cj = 1; the row scale is
-  // 1e-6 of the row's largest entry, so entries that cancel to roundoff do not count.
+  // max (|J - J_fd| - roundoff) / (|J_fd| + row scale) over both cj = 0 and cj = 1. The
+  // row scale, 1e-6 of the row's largest entry, keeps entries that cancel to nothing out;
+  // the roundoff is the difference quotient's own, from the size of the row's terms.
   double jacobian_error() const;
 
  private:

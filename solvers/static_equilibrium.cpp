@@ -83,7 +83,7 @@ EquilibriumReport solve_static_equilibrium(System& system, double t0, std::vecto
     const bool mechanical_net =
         i < system.num_nets() && (system.net_domain(i) == Domain::kTranslational ||
                                   system.net_domain(i) == Domain::kRotational);
-    if (!differential || (differential && mechanical_net)) {
+    if (!differential || mechanical_net || system.kinetic(i)) {
       problem.row_of[i] = static_cast<int>(problem.rows.size());
       problem.rows.push_back(i);
     }

@@ -60,6 +60,12 @@ const std::map<std::string, std::vector<Variant>>& variants() {
        {{{{"max_area", "5 mm^2"}}, 2.0}, {{{"max_area", "5 mm^2"}, {"hysteresis", "0.1"}}, 2.0}}},
       {"hydraulic.line", {{{{"diameter", "13 mm"}, {"length", "2.5 m"}, {"p0", "30 bar"}}, 0.2}}},
       {"hydraulic.flow_source", {{{{"flow", "12 L/min"}}}}},
+      {"vehicle.rigid_body",
+       {{{{"mass", "16000 kg"}, {"inertia_xx", "5238 kg*m^2"}, {"inertia_yy", "43361 kg*m^2"},
+          {"inertia_zz", "44746 kg*m^2"}, {"inertia_xz", "500 kg*m^2"},
+          {"points_x", "[2.9, 2.9, -3.2]"}, {"points_y", "[1.08, -1.08, 0]"},
+          {"points_z", "[-0.5, -0.5, -0.6]"}, {"u0", "20 m/s"}},
+         1.0}}},
   };
   return table;
 }

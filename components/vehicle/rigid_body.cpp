@@ -1,0 +1,179 @@
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "framework/registry.hpp"
+
+namespace hpsim {
+
+// A rigid body with six degrees of freedom (the truck's sprung mass, paper Eqs. 20-22 and
+// 30-32 in their general form), axes x forward, y left, z up (ISO 8855), ZYX Euler
+// angles (yaw psi, pitch theta, roll phi).
+//   m (dv/dt + omega x v) = sum F_k + m R^T g
+//   I domega/dt + omega x (I omega) = sum r_k x F_k
+//   Euler rates: phi' = p + (q sin phi + r cos phi) tan theta, theta' = q cos phi - r sin phi,
+//                psi' = (q sin phi + r cos phi) / cos theta;   X' = R v
+// Each attachment point k at r_k (body coordinates, from the CG) has three ports, x<k>,
+// y<k>, z<k>, along the body axes. The body imposes their velocity (v + omega x r_k)
+// along that axis and takes the force F_k the net applies there. Where the paper writes
+// the small-angle form (Eqs. 30-32 sum forces times lever arms), this is the same to first
+// order; the coupling terms of Eqs. 20-22 are the omega x v terms.
+class RigidBody final : public ComponentBase<RigidBody> {
+ public:
+  static constexpr const char* kDescription =
+      "Rigid body, 6 DOF; x forward, y left, z up; ZYX Euler angles (psi, theta, phi).\n"
+      "  m (dv/dt + omega x v) = sum F_k + m R^T g          (body axes, v = (u, v, w))\n"
+      "  I domega/dt + omega x (I omega) = sum r_k x F_k    (omega = (p, q, r))\n"
+      "  phi' = p + (q sin phi + r cos phi) tan theta,  theta' = q cos phi - r sin phi,\n"
+      "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
+      "  attachment k at r_k: ports x<k>, y<k>, z<k> along the body axes, imposing\n"
+      "  (v + omega x r_k) on their nets; F_k is the force the nets apply there";
+
+  explicit RigidBody(Builder& b) {
+    mass_ = b.real("mass", "kg", std::nullopt, Bounds::positive(), "mass");
+    inertia_[0] = b.real("inertia_xx", "kg*m^2", std::nullopt, Bounds::positive(), "roll inertia");
+    inertia_[1] = b.real("inertia_yy", "kg*m^2", std::nullopt, Bounds::positive(), "pitch inertia");
+    inertia_[2] = b.real("inertia_zz", "kg*m^2", std::nullopt, Bounds::positive(), "yaw inertia");
+    inertia_xz_ = b.real("inertia_xz", "kg*m^2", 0.0, Bounds::any(), "product of inertia");
+    gravity_ = b.boolean("gravity", true, "weight along world -z") ? kStandardGravity : 0.0;
+    const double start_velocity[3] = {
+        b.real("u0", "m/s", 0.0, Bounds::any(), "initial forward speed"),
+        b.real("v0", "m/s", 0.0, Bounds::any(), "initial lateral velocity"),
+        b.real("w0", "m/s", 0.0, Bounds::any(), "initial vertical velocity")};
+    const double start_rate[3] = {
+        b.real("p0", "rad/s", 0.0, Bounds::any(), "initial roll rate"),
+        b.real("q0", "rad/s", 0.0, Bounds::any(), "initial pitch rate"),
+        b.real("r0", "rad/s", 0.0, Bounds::any(), "initial yaw rate")};
+    const double z0 = b.real("z0", "m", 0.0, Bounds::any(), "initial height of the CG");
+    const std::vector<double> xs = b.real_list("points_x", "m", std::nullopt, Bounds::any(),
+                                               "attachment x coordinates (from the CG)");
+    const std::vector<double> ys = b.real_list("points_y", "m", std::nullopt, Bounds::any(),
+                                               "attachment y coordinates");
+    const std::vector<double> zs = b.real_list("points_z", "m", std::nullopt, Bounds::any(),
+                                               "attachment z coordinates");
+    b.require(xs.size() == ys.size() && ys.size() == zs.size() && !xs.empty(), "points_z",
+              "points_x, points_y and points_z must be non-empty lists of equal length");
+    const char* names[3] = {"u", "v", "w"};
+    for (int i = 0; i < 3; ++i) {
+      velocity_[i] = b.differential(names[i], "m/s", start_velocity[i], 1.0, "body-axis velocity");
+      b.kinetic(velocity_[i]);
+    }
+    const char* rates[3] = {"p", "q", "r"};
+    for (int i = 0; i < 3; ++i) {
+      rate_[i] = b.differential(rates[i], "rad/s", start_rate[i], 0.1, "body-axis angular velocity");
+      b.kinetic(rate_[i]);
+    }
+    const char* angles[3] = {"roll", "pitch", "yaw"};
+    for (int i = 0; i < 3; ++i) angle_[i] = b.differential(angles[i], "rad", 0.0, 0.01, "Euler angle");
+    const char* positions[3] = {"X", "Y", "Z"};
+    for (int i = 0; i < 3; ++i) {
+      position_[i] = b.differential(positions[i], "m", i == 2 ? z0 : 0.0, 0.1, "CG position (world)");
+    }
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      Point point;
+      point.offset = {xs[k], ys[k], zs[k]};
+      const char* axes = "xyz";
+      for (int a = 0; a < 3; ++a) {
+        const std::string name = fmt::format("{}{}", axes[a], k + 1);
+        point.port[a] = b.port(name, Domain::kTranslational,
+                               fmt::format("attachment {}, along body {}", k + 1, axes[a]));
+        b.imposes_across(point.port[a]);
+        point.force[a] = b.algebraic(fmt::format("f{}", name), "N", 0.0, 1e3,
+                                     fmt::format("force the net applies at {}", name));
+      }
+      points_.push_back(point);
+    }
+    const char* accelerations[3] = {"ax", "ay", "az"};
+    for (int i = 0; i < 3; ++i) {
+      acceleration_[i] = b.observable(accelerations[i], "m/s^2", "inertial acceleration, body axes");
+    }
+    const char* angular[3] = {"roll_acc", "pitch_acc", "yaw_acc"};
+    for (int i = 0; i < 3; ++i) {
+      angular_acceleration_[i] = b.observable(angular[i], "rad/s^2", "body-axis angular acceleration");
+    }
+    energy_ = b.observable("energy", "J", "kinetic + potential energy");
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    const S u = x.value(velocity_[0]), v = x.value(velocity_[1]), w = x.value(velocity_[2]);
+    const S p = x.value(rate_[0]), q = x.value(rate_[1]), r = x.value(rate_[2]);
+    const S phi = x.value(angle_[0]), theta = x.value(angle_[1]), psi = x.value(angle_[2]);
+    const S sin_phi = sin(phi), cos_phi = cos(phi), sin_theta = sin(theta), cos_theta = cos(theta);
+    const S sin_psi = sin(psi), cos_psi = cos(psi);
+    S force[3] = {S(0.0), S(0.0), S(0.0)};
+    S moment[3] = {S(0.0), S(0.0), S(0.0)};
+    for (const Point& point : points_) {
+      const double* o = point.offset.data();
+      const S point_velocity[3] = {u + q * o[2] - r * o[1], v + r * o[0] - p * o[2],
+                                   w + p * o[1] - q * o[0]};
+      S f[3];
+      for (int a = 0; a < 3; ++a) {
+        f[a] = x.value(point.force[a]);
+        x.add_through(point.port[a], f[a]);
+        x.set_residual(point.force[a], x.across(point.port[a]) - point_velocity[a]);
+        force[a] += f[a];
+      }
+      moment[0] += o[1] * f[2] - o[2] * f[1];
+      moment[1] += o[2] * f[0] - o[0] * f[2];
+      moment[2] += o[0] * f[1] - o[1] * f[0];
+    }
+    // Gravity in body axes: R^T (0, 0, -g).
+    const S gravity[3] = {gravity_ * sin_theta, -gravity_ * sin_phi * cos_theta,
+                          -gravity_ * cos_phi * cos_theta};
+    const S acceleration[3] = {x.derivative(velocity_[0]) + q * w - r * v,
+                               x.derivative(velocity_[1]) + r * u - p * w,
+                               x.derivative(velocity_[2]) + p * v - q * u};
+    for (int i = 0; i < 3; ++i) {
+      x.set_residual(velocity_[i], mass_ * (acceleration[i] - gravity[i]) - force[i]);
+    }
+    // I omega' + omega x (I omega) = M, with the xz product of inertia.
+    const double ixx = inertia_[0], iyy = inertia_[1], izz = inertia_[2], ixz = inertia_xz_;
+    const S dp = x.derivative(rate_[0]), dq = x.derivative(rate_[1]), dr = x.derivative(rate_[2]);
+    const S h[3] = {ixx * p - ixz * r, iyy * q, izz * r - ixz * p};
+    x.set_residual(rate_[0], ixx * dp - ixz * dr + (q * h[2] - r * h[1]) - moment[0]);
+    x.set_residual(rate_[1], iyy * dq + (r * h[0] - p * h[2]) - moment[1]);
+    x.set_residual(rate_[2], izz * dr - ixz * dp + (p * h[1] - q * h[0]) - moment[2]);
+    x.set_residual(angle_[0], x.derivative(angle_[0]) -
+                                  (p + (q * sin_phi + r * cos_phi) * sin_theta / cos_theta));
+    x.set_residual(angle_[1], x.derivative(angle_[1]) - (q * cos_phi - r * sin_phi));
+    x.set_residual(angle_[2], x.derivative(angle_[2]) - (q * sin_phi + r * cos_phi) / cos_theta);
+    // World velocity R v, R = Rz(psi) Ry(theta) Rx(phi).
+    const S world[3] = {
+        cos_psi * cos_theta * u + (cos_psi * sin_theta * sin_phi - sin_psi * cos_phi) * v +
+            (cos_psi * sin_theta * cos_phi + sin_psi * sin_phi) * w,
+        sin_psi * cos_theta * u + (sin_psi * sin_theta * sin_phi + cos_psi * cos_phi) * v +
+            (sin_psi * sin_theta * cos_phi - cos_psi * sin_phi) * w,
+        -sin_theta * u + cos_theta * sin_phi * v + cos_theta * cos_phi * w};
+    for (int i = 0; i < 3; ++i) x.set_residual(position_[i], x.derivative(position_[i]) - world[i]);
+    if (x.observing()) {
+      for (int i = 0; i < 3; ++i) x.observe(acceleration_[i], acceleration[i]);
+      x.observe(angular_acceleration_[0], dp);
+      x.observe(angular_acceleration_[1], dq);
+      x.observe(angular_acceleration_[2], dr);
+      const S kinetic = 0.5 * mass_ * (u * u + v * v + w * w) +
+                        0.5 * (ixx * p * p + iyy * q * q + izz * r * r) - ixz * p * r;
+      x.observe(energy_, kinetic + mass_ * gravity_ * x.value(position_[2]));
+    }
+  }
+
+ private:
+  struct Point {
+    std::array<double, 3> offset{};
+    PortId port[3];
+    VarId force[3];
+  };
+
+  double mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
+  double inertia_[3] = {0.0, 0.0, 0.0};
+  VarId velocity_[3], rate_[3], angle_[3], position_[3];
+  std::vector<Point> points_;
+  ObservableId acceleration_[3], angular_acceleration_[3], energy_;
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::RigidBody, "vehicle.rigid_body")

@@ -1,0 +1,99 @@
+// The 6-DOF rigid body: free fall, torque-free tumbling, heave and pitch on springs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/simulation_run.hpp"
+
+namespace hpsim {
+namespace {
+
+using testing::simulate_text;
+
+TEST(RigidBody, FallsFreelyUnderGravity) {
+  const auto run = simulate_text(R"(
+components:
+  body: {type: vehicle.rigid_body, mass: 1000 kg, inertia_xx: 100 kg*m^2, inertia_yy: 200 kg*m^2,
+         inertia_zz: 250 kg*m^2, points_x: [0], points_y: [0], points_z: [0], u0: 3 m/s}
+outputs: {X: body.X, Z: body.Z, az: body.az}
+simulation: {t_end: 2 s, output_interval: 0.1 s, rtol: 1e-9, atol: 1e-10}
+)");
+  for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
+    const double t = run.recorder.times[i];
+    EXPECT_NEAR(run.recorder.rows[i][0], 3.0 * t, 1e-6);
+    EXPECT_NEAR(run.recorder.rows[i][1], -0.5 * 9.80665 * t * t, 1e-6);
+    EXPECT_NEAR(run.recorder.rows[i][2], -9.80665, 1e-6);
+  }
+}
+
+TEST(RigidBody, TumblingAboutTheIntermediateAxisConservesEnergyAndMomentum) {
+  // A spin about the intermediate principal axis is unstable: the body tumbles, which
+  // exercises every omega x (I omega) term. Energy and |L| stay constant.
+  const auto run = simulate_text(R"(
+components:
+  body: {type: vehicle.rigid_body, mass: 100 kg, inertia_xx: 10 kg*m^2, inertia_yy: 20 kg*m^2,
+         inertia_zz: 30 kg*m^2, gravity: false, points_x: [0], points_y: [0], points_z: [0],
+         p0: 0.01 rad/s, q0: 2 rad/s, r0: 0.01 rad/s}
+outputs: {p: body.p, q: body.q, r: body.r, energy: body.energy}
+simulation: {t_end: 20 s, output_interval: 10 ms, rtol: 1e-10, atol: 1e-12}
+)");
+  const auto p = run.column("p"), q = run.column("q"), r = run.column("r"), energy = run.column("energy");
+  auto momentum = [&](std::size_t i) { return std::hypot(10 * p[i], 20 * q[i], 30 * r[i]); };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_NEAR(energy[i], energy[0], 1e-7 * energy[0]);
+    EXPECT_NEAR(momentum(i), momentum(0), 1e-7 * momentum(0));
+  }
+  EXPECT_LT(*std::min_element(q.begin(), q.end()), -1.9);  // it did flip over
+}
+
+// A body on four springs to ground (no gravity): heave, pitch and roll frequencies.
+constexpr const char* kOnSprings = R"(
+components:
+  body: {type: vehicle.rigid_body, mass: 1000 kg, inertia_xx: 200 kg*m^2, inertia_yy: 500 kg*m^2,
+         inertia_zz: 600 kg*m^2, gravity: false, points_x: [1, 1, -1, -1],
+         points_y: [0.5, -0.5, 0.5, -0.5], points_z: [0, 0, 0, 0], START}
+  ground: {type: translational.ground}
+  s1: {type: translational.spring, stiffness: 10000 N/m}
+  s2: {type: translational.spring, stiffness: 10000 N/m}
+  s3: {type: translational.spring, stiffness: 10000 N/m}
+  s4: {type: translational.spring, stiffness: 10000 N/m}
+connections:
+  - [ground.p, s1.a, s2.a, s3.a, s4.a]
+  - [s1.b, body.z1]
+  - [s2.b, body.z2]
+  - [s3.b, body.z3]
+  - [s4.b, body.z4]
+outputs: {Z: body.Z, pitch: body.pitch, roll: body.roll}
+simulation: {t_end: 3 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-11}
+)";
+
+std::vector<double> free_response(const std::string& start, const std::string& output) {
+  std::string text = kOnSprings;
+  text.replace(text.find("START"), 5, start);
+  return simulate_text(text).column(output);
+}
+
+TEST(RigidBody, HeavePitchAndRollFrequenciesOnSprings) {
+  struct Mode {
+    const char* start;
+    const char* output;
+    double rate, omega, sign;
+  };
+  // Heave sqrt(4k/m); pitch sqrt(4 k x^2 / Iyy); roll sqrt(4 k y^2 / Ixx). Pitch is
+  // nose-down for a positive q with z up and x forward: theta = +q0/w sin(w t).
+  const Mode modes[] = {{"w0: 0.1 m/s", "Z", 0.1, std::sqrt(40.0), 1.0},
+                        {"q0: 0.1 rad/s", "pitch", 0.1, std::sqrt(40000.0 / 500.0), 1.0},
+                        {"p0: 0.1 rad/s", "roll", 0.1, std::sqrt(10000.0 / 200.0), 1.0}};
+  for (const Mode& mode : modes) {
+    const std::vector<double> response = free_response(mode.start, mode.output);
+    for (std::size_t i = 0; i < response.size(); ++i) {
+      const double t = 0.005 * static_cast<double>(i);
+      const double expected = mode.sign * mode.rate / mode.omega * std::sin(mode.omega * t);
+      EXPECT_NEAR(response[i], expected, 2e-3 * mode.rate / mode.omega) << mode.output << " t = " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hpsim
