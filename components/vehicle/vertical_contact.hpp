@@ -1,0 +1,72 @@
+// The vertical contact of a tyre with the road, shared by the tyre components.
+//   compression d = d0 + z_road - x_hub,   dx_hub/dt = v_hub
+//   in contact: F = k d - c v_hub (pushes the hub up, F >= 0);  airborne: F = 0
+// d0, the static compression, is free at rest (the static-equilibrium solve sets it);
+// lift-off (F falls to 0) and touch-down (d rises to 0) are events.
+#pragma once
+
+#include <span>
+
+#include "framework/component.hpp"
+
+namespace hpsim {
+
+class VerticalContact {
+ public:
+  // Declares the parameters, the hub and road ports, the states and the contact mode.
+  explicit VerticalContact(Builder& b) {
+    stiffness_ = b.real("stiffness", "N/m", std::nullopt, Bounds::positive(), "radial stiffness k");
+    damping_ = b.real("damping", "N*s/m", 0.0, Bounds::non_negative(), "radial damping c");
+    const double d0 = b.real("compression0", "m", 0.0, Bounds::any(),
+                             "static compression (guess; set by start: equilibrium)");
+    hub_ = b.port("hub", Domain::kTranslational, "wheel hub (vertical)");
+    road_ = b.signal_input("road", "road height under the tyre [m]");
+    hub_position_ = b.differential("x_hub", "m", 0.0, 0.01, "hub position");
+    static_compression_ = b.differential("d0", "m", d0, 0.01, "static compression");
+    b.free_at_rest(static_compression_);
+    contact_ = b.mode("contact", 1.0, "1 while the tyre touches the road");
+    b.zero_crossing("contact");
+  }
+
+  template <class S>
+  S compression(const Equations<S>& x) const {
+    return x.value(static_compression_) + x.signal(road_) - x.value(hub_position_);
+  }
+
+  // The vertical load; stamps it on the hub and writes the contact's state equations.
+  template <class S>
+  S apply(Equations<S>& x) const {
+    const S load = x.mode(contact_) > 0.5
+                       ? stiffness_ * compression(x) - damping_ * x.across(hub_)
+                       : S(0.0);
+    x.add_through(hub_, -load);
+    x.set_residual(hub_position_, x.derivative(hub_position_) - x.across(hub_));
+    x.set_residual(static_compression_, x.derivative(static_compression_));
+    return load;
+  }
+
+  // The load minus its static value k d0: the dynamic tyre load.
+  template <class S>
+  S load_change(const Equations<S>& x, const S& load) const {
+    return load - stiffness_ * x.value(static_compression_);
+  }
+
+  void zero_crossings(const LocalState& x, std::span<double> g) const {
+    const double d = compression(x);
+    g[0] = x.mode(contact_) > 0.5 ? stiffness_ * d - damping_ * x.across(hub_) : d;
+  }
+
+  void on_zero_crossing(int direction, const LocalState& x, Modes& modes) const {
+    const bool in_contact = x.mode(contact_) > 0.5;
+    if (in_contact && direction < 0) modes.set(contact_, 0.0);
+    if (!in_contact && direction > 0) modes.set(contact_, 1.0);
+  }
+
+ private:
+  double stiffness_ = 0.0, damping_ = 0.0;
+  PortId hub_, road_;
+  VarId hub_position_, static_compression_;
+  ModeId contact_;
+};
+
+}  // namespace hpsim
