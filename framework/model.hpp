@@ -71,6 +71,9 @@ struct SimulationSettings {
   long long max_steps = 100000;  // per output interval
   std::string linear_solver = "auto";  // auto | klu | dense
   bool start_at_equilibrium = false;   // start: equilibrium -> static solve before t_start
+  bool start_settled = false;          // start: settle -> damped pseudo-transient first
+  double settle_time = 1000.0;         // s of pseudo-time at most (steps grow as it settles)
+  double settle_damping = 1e5;         // N s/m (N m s/rad) added to every mechanical velocity
 };
 
 struct Model {

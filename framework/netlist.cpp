@@ -1172,11 +1172,19 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         settings.max_steps = static_cast<long long>(steps);
       } else if (key == "start") {
         const std::string start = it->second.Scalar();
-        if (start != "given" && start != "equilibrium") {
-          fail(it->second, "start must be 'given' (start values as declared) or 'equilibrium' "
-                           "(settle deflections to static equilibrium first)");
+        if (start != "given" && start != "equilibrium" && start != "settle") {
+          fail(it->second, "start must be 'given' (start values as declared), 'equilibrium' "
+                           "(solve the deflections for static equilibrium first) or 'settle' "
+                           "(a damped run at frozen time first)");
         }
         settings.start_at_equilibrium = start == "equilibrium";
+        settings.start_settled = start == "settle";
+      } else if (key == "settle_time") {
+        settings.settle_time = real_setting(node, key, "s");
+        if (!(settings.settle_time > 0)) fail(it->second, "settle_time must be > 0");
+      } else if (key == "settle_damping") {
+        settings.settle_damping = real_setting(node, key, "N*s/m");
+        if (!(settings.settle_damping > 0)) fail(it->second, "settle_damping must be > 0");
       } else if (key == "linear_solver") {
         settings.linear_solver = it->second.Scalar();
         if (settings.linear_solver != "auto" && settings.linear_solver != "klu" &&
@@ -1186,7 +1194,7 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
       } else {
         fail(it->first, fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
                                     "output_interval, rtol, atol, max_step, initial_step, "
-                                    "max_steps, linear_solver, start)",
+                                    "max_steps, linear_solver, start, settle_time, settle_damping)",
                                     key));
       }
     }

@@ -14,6 +14,7 @@ System::System(const Model& model) : model_(model) {
   build_nets();
   build_slots();
   build_pattern();
+  find_damped_velocities();
 }
 
 void System::build_nets() {
@@ -277,6 +278,21 @@ void System::build_pattern() {
   }
 }
 
+void System::find_damped_velocities() {
+  for (int i = 0; i < size(); ++i) {
+    const bool mechanical_net = i < num_nets() && differential_[i] > 0.5 &&
+                                (nets_[i].domain == Domain::kTranslational ||
+                                 nets_[i].domain == Domain::kRotational);
+    if (!mechanical_net && !kinetic_[i]) continue;
+    const auto first = row_indices_.begin() + column_starts_[i];
+    const auto last = row_indices_.begin() + column_starts_[i + 1];
+    const auto diagonal = std::lower_bound(first, last, i);
+    if (diagonal == last || *diagonal != i) continue;  // no self-term: nothing to damp through
+    damped_.push_back(i);
+    damped_position_.push_back(diagonal - row_indices_.begin());
+  }
+}
+
 void System::gather(const Slot& slot, const double* y, const double* yp) {
   for (std::size_t j = 0; j < slot.global_var.size(); ++j) {
     local_y_[j] = y[slot.global_var[j]];
@@ -289,13 +305,24 @@ LocalState System::local_state(const Slot& slot, double t) {
                     modes_.data() + slot.mode_offset, nullptr);
 }
 
-bool System::residual(double t, const double* y, const double* yp, double* r) {
+void System::set_settling(bool on, double frozen_time, double damping) {
+  settling_ = on;
+  frozen_time_ = frozen_time;
+  settling_damping_ = damping;
+}
+
+bool System::residual(double time, const double* y, const double* yp, double* r) {
+  const double t = settling_ ? frozen_time_ : time;
   const std::size_t n = start_y_.size();
   std::fill(r, r + n, 0.0);
   for (const Slot& slot : slots_) {
     Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
                                 nullptr);
     slot.instance->component->evaluate(equations);
+  }
+  // After the components: a kinetic variable's own equation is set, not added to.
+  if (settling_) {
+    for (int var : damped_) r[var] += settling_damping_ * (y[var] - start_y_[var]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(r[i])) return residual_checked(t, y, yp, r);
@@ -342,7 +369,8 @@ void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D
                           });
 }
 
-void System::jacobian(double t, const double* y, const double* yp, double cj, double* values) {
+void System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {
+  const double t = settling_ ? frozen_time_ : time;
   std::fill(values, values + row_indices_.size(), 0.0);
   for (const Slot& slot : slots_) {
     gather(slot, y, yp);
@@ -351,6 +379,9 @@ void System::jacobian(double t, const double* y, const double* yp, double cj, do
     } else {
       local_jacobian(slot, t, cj, large_y_, large_yp_, large_r_, values);
     }
+  }
+  if (settling_) {
+    for (std::int64_t position : damped_position_) values[position] += settling_damping_;
   }
 }
 

@@ -80,6 +80,15 @@ class System {
   void run_samples(const SampleGroup& group, double t, const double* y, const double* yp);
   double next_time_event(double t) const;
 
+  // Settling (a pseudo-transient towards rest): while on, every component sees the time
+  // `frozen_time`, and each mechanical velocity (a mechanical net's, a kinetic variable's)
+  // gets an extra damping `damping` [N s/m or N m s/rad] towards its start value (a
+  // vehicle keeps its forward speed) in its force balance.
+  void set_settling(bool on, double frozen_time = 0.0, double damping = 0.0);
+  bool settling() const { return settling_; }
+  // Unknowns the settling damps: the mechanical velocities.
+  const std::vector<int>& damped_velocities() const { return damped_; }
+
   // Values of the model's outputs at (t, y, y').
   void outputs(double t, const double* y, const double* yp, double* values);
 
@@ -102,6 +111,7 @@ class System {
   void remove_empty_nets();
   void build_slots();
   void build_pattern();
+  void find_damped_velocities();
   void gather(const Slot& slot, const double* y, const double* yp);
   LocalState local_state(const Slot& slot, double t);
   template <class D>
@@ -121,6 +131,11 @@ class System {
   std::vector<int> variable_slot_;  // owning component of each unknown; -1 for a net
   std::vector<bool> free_at_rest_;
   std::vector<bool> kinetic_;
+  bool settling_ = false;
+  double frozen_time_ = 0.0;
+  double settling_damping_ = 0.0;
+  std::vector<int> damped_;                    // velocities the settling damps
+  std::vector<std::int64_t> damped_position_;  // their diagonal's place in the CSC values
   std::vector<std::int64_t> column_starts_, row_indices_;
   std::vector<double> modes_;
   int num_zero_crossings_ = 0;

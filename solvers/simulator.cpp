@@ -213,6 +213,7 @@ class Integrator {
     };
 
     double t = t0;
+    if (settings_.start_settled) settle(t0);
     make_consistent(t0 + interval);
     if (system_.initialize_modes(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
       restart(t, t0 + interval);
@@ -277,6 +278,33 @@ class Integrator {
       fired = true;
     }
     return fired;
+  }
+
+  // A damped pseudo-transient at frozen time t0 until the mechanical velocities have died
+  // out (Amesim's "stabilizing run"): the model settles on its springs, hydraulic circuits
+  // keep their fluid, and the run then restarts from that state at t0.
+  void settle(double t0) {
+    system_.set_settling(true, t0, settings_.settle_damping);
+    if (system_.num_zero_crossings() > 0) check(IDARootInit(ida_, 0, nullptr), "IDARootInit");
+    make_consistent(t0 + 1e-3);
+    const double step = settings_.settle_time / 100.0;
+    for (int chunk = 1; chunk <= 100; ++chunk) {
+      sunrealtype reached = t0;
+      const int flag = IDASolve(ida_, t0 + chunk * step, &reached, y_, yp_, IDA_NORMAL);
+      if (flag < 0) fail(flag, "settling (start: settle)");
+      double fastest = 0.0;
+      for (int var : system_.damped_velocities()) {
+        fastest = std::max(fastest, std::fabs(N_VGetArrayPointer(y_)[var] - system_.start_y()[var]));
+      }
+      if (fastest < 1e-9) break;
+    }
+    for (int var : system_.damped_velocities()) N_VGetArrayPointer(y_)[var] = system_.start_y()[var];
+    system_.set_settling(false);
+    if (system_.num_zero_crossings() > 0) {
+      check(IDARootInit(ida_, system_.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
+    }
+    collect_statistics();
+    check(IDAReInit(ida_, t0, y_, yp_), "IDAReInit");
   }
 
   void make_consistent(double t_next) {

@@ -97,3 +97,26 @@ TEST(RigidBody, HeavePitchAndRollFrequenciesOnSprings) {
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+TEST(RigidBody, SettlesOnItsSpringsWhereTheStaticSolveIsIndeterminate) {
+  // Four supports for three equilibrium equations: `start: settle` lets the body sink
+  // onto its springs in a damped run at frozen time. It then rests at Z = -m g / (4 k)
+  // with the load shared by the symmetric springs.
+  std::string text = kOnSprings;
+  text.replace(text.find("gravity: false"), std::string("gravity: false").size(), "gravity: true");
+  text.replace(text.find("START"), 5, "u0: 0 m/s");
+  text.replace(text.find("rtol: 1e-9, atol: 1e-11}"), std::string("rtol: 1e-9, atol: 1e-11}").size(),
+               "rtol: 1e-9, atol: 1e-11, start: settle}");
+  const auto run = testing::simulate_text(text);
+  const double rest = -1000.0 * 9.80665 / 40000.0;
+  for (const auto& row : run.recorder.rows) {
+    EXPECT_NEAR(row[0], rest, 1e-6);  // Z stays at rest
+    EXPECT_NEAR(row[1], 0.0, 1e-9);   // no pitch
+  }
+}
+
+}  // namespace
+}  // namespace hpsim
