@@ -118,6 +118,23 @@ struct LoadContext {
   std::vector<std::string> file_stack;  // subsystem files being loaded, to catch cycles
 };
 
+// A parameter value a subsystem instance gives: a quantity, or a word for a choice
+// parameter ("filtered_noise", "C").
+struct InstanceValue {
+  std::string name;
+  std::optional<Quantity> quantity;
+  std::string word;
+  SourceLocation where;
+};
+
+// True for a bare word that is neither a unit, a function nor a constant: the value of
+// a choice or text parameter, passed through model parameters as `$name`.
+bool is_word(const std::string& text) {
+  static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+  return std::regex_match(text, identifier) && !find_unit_symbol(text) && text != "pi" &&
+         text != "g_n";
+}
+
 class ModelParameters {
  public:
   struct Entry {
@@ -133,6 +150,13 @@ class ModelParameters {
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   const std::vector<std::string>& names() const { return declared_; }
+  // The word a parameter stands for (directly or through `$other`), if it is one.
+  std::optional<std::string> word(const std::string& name) const;
+  void set_word(const std::string& name, const std::string& word, const SourceLocation& where) {
+    Entry& target = entries_.at(name);
+    target.source = ValueSource{word, where, {}, true};
+    target.value.reset();
+  }
   // A value given from outside the file (a subsystem instance's parameter).
   void set_value(const std::string& name, const Quantity& value, const SourceLocation& where) {
     Entry& target = entries_.at(name);
@@ -170,9 +194,7 @@ class Loader {
   void load(const YAML::Node& root);
   // A subsystem file, with the parameter values its instance gives (evaluated in the
   // instantiating file) located at `instance`.
-  void load_subsystem(const YAML::Node& root,
-                      const std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>>&
-                          instance_values,
+  void load_subsystem(const YAML::Node& root, const std::vector<InstanceValue>& instance_values,
                       const SourceLocation& instance);
   Scope take_scope() { return std::move(scope_); }
   Quantity evaluate(const ValueSource& source, const std::string& context);
@@ -246,7 +268,25 @@ std::optional<Quantity> ModelParameters::get(std::string_view name) {
 }
 
 void ModelParameters::evaluate_all() {
-  for (const std::string& name : declared_) get(name);
+  for (const std::string& name : declared_) {
+    if (!word(name)) get(name);
+  }
+}
+
+std::optional<std::string> ModelParameters::word(const std::string& name) const {
+  std::string current = name;
+  for (int depth = 0; depth < 100; ++depth) {
+    auto found = entries_.find(current);
+    if (found == entries_.end()) return std::nullopt;
+    const std::string& text = found->second.source.text;
+    if (is_word(text)) return text;
+    if (text.size() < 2 || text[0] != '$' || !is_word(text.substr(1)) ||
+        entries_.count(text.substr(1)) == 0) {
+      return std::nullopt;
+    }
+    current = text.substr(1);
+  }
+  return std::nullopt;
 }
 
 std::string ModelParameters::override_note(const std::string& text) const {
@@ -333,6 +373,14 @@ class NetlistParameterReader final : public ParameterReader {
       case ParameterKind::kChoice:
       case ParameterKind::kText:
         value.text = source->text;
+        if (value.text.size() > 1 && value.text[0] == '$') {
+          const std::optional<std::string> word = loader_.parameters_.word(value.text.substr(1));
+          if (!word) {
+            value_error(*source, fmt::format("{}: '{}' does not name a parameter holding a word",
+                                             context, source->text));
+          }
+          value.text = *word;
+        }
         break;
       case ParameterKind::kRealList:
         value.list = list_value(*source, spec, context);
@@ -477,10 +525,9 @@ void Loader::load(const YAML::Node& root) {
   load_simulation(root["simulation"], model);
 }
 
-void Loader::load_subsystem(
-    const YAML::Node& root,
-    const std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>>& instance_values,
-    const SourceLocation& instance) {
+void Loader::load_subsystem(const YAML::Node& root,
+                            const std::vector<InstanceValue>& instance_values,
+                            const SourceLocation& instance) {
   static const std::set<std::string> kSubsystemKeys = {
       "subsystem", "description", "plugins",     "include_parameters", "parameters",
       "ports",     "components",  "connections", "outputs"};
@@ -499,14 +546,18 @@ void Loader::load_subsystem(
   load_plugins(root["plugins"]);
   include_parameters(root["include_parameters"]);
   load_parameters(root["parameters"]);
-  for (const auto& [name, value] : instance_values) {
-    if (!parameters_.contains(name)) {
-      throw ModelError(value.second,
+  for (const InstanceValue& value : instance_values) {
+    if (!parameters_.contains(value.name)) {
+      throw ModelError(value.where,
                        fmt::format("subsystem '{}' has no parameter '{}' (parameters: {})",
-                                   prefix_.substr(0, prefix_.size() - 1), name,
+                                   prefix_.substr(0, prefix_.size() - 1), value.name,
                                    join(parameters_.names())));
     }
-    parameters_.set_value(name, value.first, value.second);
+    if (value.quantity) {
+      parameters_.set_value(value.name, *value.quantity, value.where);
+    } else {
+      parameters_.set_word(value.name, value.word, value.where);
+    }
   }
   for (const std::string& name : parameters_.names()) {
     if (parameters_.entry(name).source.text == "required" && !parameters_.entry(name).value) {
@@ -759,7 +810,21 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   const YAML::Node file_node = entry["subsystem"];
   if (!file_node.IsScalar()) fail(file_node, "'subsystem:' must name a netlist file");
   if (entry["type"]) fail(entry["type"], fmt::format("'{}' has both 'type:' and 'subsystem:'", name));
-  const std::filesystem::path path = std::filesystem::path(file_).parent_path() / file_node.Scalar();
+  // `$name` in the path stands for a word parameter: "../dampers/$damper.yaml".
+  std::string relative = file_node.Scalar();
+  static const std::regex reference(R"(\$([A-Za-z_][A-Za-z0-9_]*))");
+  std::smatch match;
+  while (std::regex_search(relative, match, reference)) {
+    const std::optional<std::string> word = parameters_.word(match[1].str());
+    if (!word) {
+      fail(file_node, fmt::format("subsystem '{}': '${}' in the file name is not a parameter holding "
+                                  "a word",
+                                  name, match[1].str()));
+    }
+    relative.replace(static_cast<std::size_t>(match.position(0)), static_cast<std::size_t>(match.length(0)),
+                     *word);
+  }
+  const std::filesystem::path path = std::filesystem::path(file_).parent_path() / relative;
   const std::string child_file = path.lexically_normal().string();
   if (std::find(context_.file_stack.begin(), context_.file_stack.end(), child_file) !=
       context_.file_stack.end()) {
@@ -779,23 +844,27 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
                                  error.msg, prefix_, name, where(key).to_string()));
   }
   // The instance's parameters are evaluated here, in the instantiating file.
-  std::vector<std::pair<std::string, std::pair<Quantity, SourceLocation>>> values;
+  std::vector<InstanceValue> values;
+  auto instance_value = [&](const std::string& parameter, const ValueSource& source) {
+    std::optional<std::string> word;
+    if (is_word(source.text)) word = source.text;
+    if (source.text.size() > 1 && source.text[0] == '$') word = parameters_.word(source.text.substr(1));
+    if (word) return InstanceValue{parameter, std::nullopt, *word, source.where};
+    return InstanceValue{parameter,
+                         evaluate(source, fmt::format("subsystem '{}': parameter '{}'", name, parameter)),
+                         "", source.where};
+  };
   for (auto it = entry.begin(); it != entry.end(); ++it) {
     const std::string parameter = it->first.Scalar();
     if (parameter == "subsystem") continue;
-    const ValueSource source = value_source(it->second);
-    values.emplace_back(parameter,
-                        std::make_pair(evaluate(source, fmt::format("subsystem '{}': parameter '{}'",
-                                                                    name, parameter)),
-                                       source.where));
+    values.push_back(instance_value(parameter, value_source(it->second)));
   }
   const std::string qualified = prefix_ + name;
   for (const auto& [override_key, source] : context_.component_overrides) {
     if (override_key.rfind(qualified + ".", 0) != 0) continue;
     const std::string parameter = override_key.substr(qualified.size() + 1);
     if (parameter.find('.') != std::string::npos) continue;  // a component inside it
-    values.emplace_back(parameter, std::make_pair(evaluate(source, "--set " + override_key),
-                                                  source.where));
+    values.push_back(instance_value(parameter, source));
     context_.consumed_overrides.insert(override_key);
   }
   context_.file_stack.push_back(child_file);

@@ -73,6 +73,12 @@ class Cylinder final : public ComponentBase<Cylinder> {
     volume_rebound_ = b.observable("volume_rebound", "m^3", "rebound chamber volume");
     volume_compression_ = b.observable("volume_compression", "m^3", "compression chamber volume");
     mass_ = b.observable("mass", "kg", "fluid mass in both chambers");
+    travel_ = b.observable("travel", "m", "extension since the start (after any settling)");
+    start_extension_ = b.mode("start_extension", z0, "extension at the start");
+  }
+
+  void initialize_modes(const LocalState& x, Modes& modes) const override {
+    modes.set(start_extension_, x.value(extension_));
   }
 
   template <class S>
@@ -101,6 +107,7 @@ class Cylinder final : public ComponentBase<Cylinder> {
     x.observe(volume_rebound_, volume_r);
     x.observe(volume_compression_, volume_c);
     x.observe(mass_, fluid_.mass(p_r, volume_r) + fluid_.mass(p_c, volume_c));
+    x.observe(travel_, z - x.mode(start_extension_));
   }
 
  private:
@@ -122,6 +129,8 @@ class Cylinder final : public ComponentBase<Cylinder> {
   PortId rod_, body_, rebound_, compression_;
   VarId extension_;
   ObservableId force_, hydraulic_force_, velocity_, volume_rebound_, volume_compression_, mass_;
+  ObservableId travel_;
+  ModeId start_extension_;
 };
 
 }  // namespace hpsim

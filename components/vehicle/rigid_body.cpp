@@ -26,6 +26,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
   static constexpr const char* kDescription =
       "Rigid body, 6 DOF; x forward, y left, z up; ZYX Euler angles (psi, theta, phi).\n"
       "  m (dv/dt + omega x v) = sum F_k + m R^T g          (body axes, v = (u, v, w))\n"
+      "    (m + carried_mass in the x and y rows: masses moving with the body horizontally)\n"
       "  I domega/dt + omega x (I omega) = sum r_k x F_k    (omega = (p, q, r))\n"
       "  phi' = p + (q sin phi + r cos phi) tan theta,  theta' = q cos phi - r sin phi,\n"
       "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
@@ -34,6 +35,10 @@ class RigidBody final : public ComponentBase<RigidBody> {
 
   explicit RigidBody(Builder& b) {
     mass_ = b.real("mass", "kg", std::nullopt, Bounds::positive(), "mass");
+    // Masses that follow the body along x and y but have their own vertical DOF (a
+    // vehicle's wheels): they add to the body's mass in the x and y balances.
+    horizontal_mass_ = mass_ + b.real("carried_mass", "kg", 0.0, Bounds::non_negative(),
+                                      "mass carried along x and y only (the wheels)");
     inertia_[0] = b.real("inertia_xx", "kg*m^2", std::nullopt, Bounds::positive(), "roll inertia");
     inertia_[1] = b.real("inertia_yy", "kg*m^2", std::nullopt, Bounds::positive(), "pitch inertia");
     inertia_[2] = b.real("inertia_zz", "kg*m^2", std::nullopt, Bounds::positive(), "yaw inertia");
@@ -128,7 +133,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
                                x.derivative(velocity_[1]) + r * u - p * w,
                                x.derivative(velocity_[2]) + p * v - q * u};
     for (int i = 0; i < 3; ++i) {
-      x.set_residual(velocity_[i], mass_ * (acceleration[i] - gravity[i]) - force[i]);
+      const double mass = i < 2 ? horizontal_mass_ : mass_;
+      x.set_residual(velocity_[i], mass * (acceleration[i] - gravity[i]) - force[i]);
     }
     // I omega' + omega x (I omega) = M, with the xz product of inertia.
     const double ixx = inertia_[0], iyy = inertia_[1], izz = inertia_[2], ixz = inertia_xz_;
@@ -167,7 +173,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
     VarId force[3];
   };
 
-  double mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
+  double mass_ = 0.0, horizontal_mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
   double inertia_[3] = {0.0, 0.0, 0.0};
   VarId velocity_[3], rate_[3], angle_[3], position_[3];
   std::vector<Point> points_;

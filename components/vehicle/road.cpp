@@ -25,19 +25,21 @@ class Road final : public ComponentBase<Road> {
       "    rise_time > 0 makes each step a half-cosine of that duration\n"
       "  kind iso8608: z = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),\n"
       "    Gd(n) = Gd(0.1) (n/0.1)^-2, Gd(0.1) = 16e-6 m^3 for class A, x4 per class B..H\n"
+      "  kind filtered_noise (paper Eq. 60): z' = -2 pi n00 V z + 2 pi n0 sqrt(Gd(n0) V) w,\n"
+      "    w unit white noise sampled every noise_period, joined linearly; n0 = 0.1 1/m\n"
       "  kind sine: amplitude sin(2 pi frequency (t - delay) + phase)\n"
       "  delay: a rear axle sees the front's road delayed by its distance / speed";
 
   explicit Road(Builder& b) {
-    const std::string kind = b.choice("kind", {"random_steps", "iso8608", "sine"}, "random_steps",
-                                      "profile kind");
+    const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},
+                                      "random_steps", "profile kind");
     delay_ = b.real("delay", "s", 0.0, Bounds::any(), "time delay (axle distance / speed)");
     const auto seed = static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
     output_ = b.signal_output("y", "road height [m]");
     // Every kind's parameters are declared whatever the kind, so a netlist can switch
     // kinds with one `--set road.kind=...` and keep the others' values.
     declare_random_steps(b, seed, kind == "random_steps");
-    declare_iso8608(b, seed, kind == "iso8608");
+    declare_iso8608(b, seed, kind == "iso8608", kind == "filtered_noise");
     const double amplitude = b.real("amplitude", "m", 0.01, Bounds::any(), "sine amplitude");
     const double frequency = b.real("frequency", "Hz", 1.0, Bounds::non_negative(), "sine frequency");
     const double phase = b.real("phase", "rad", 0.0, Bounds::any(), "sine phase");
@@ -51,7 +53,7 @@ class Road final : public ComponentBase<Road> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    x.set_output(output_, S(height(x)));
+    x.set_output(output_, S(kind_ == Kind::kFilteredNoise ? filtered_noise(x.time()) : height(x)));
   }
 
   void on_sample(const LocalState& x, Modes& modes) const override {
@@ -70,7 +72,7 @@ class Road final : public ComponentBase<Road> {
   }
 
  private:
-  enum class Kind { kRandomSteps, kIso8608, kSine };
+  enum class Kind { kRandomSteps, kIso8608, kFilteredNoise, kSine };
 
   void declare_random_steps(Builder& b, std::uint64_t seed, bool chosen) {
     seed_ = seed;
@@ -97,7 +99,7 @@ class Road final : public ComponentBase<Road> {
     count_ = b.mode("count", 0.0, "steps taken");
   }
 
-  void declare_iso8608(Builder& b, std::uint64_t seed, bool chosen) {
+  void declare_iso8608(Builder& b, std::uint64_t seed, bool chosen, bool filtered_noise) {
     static constexpr std::array<const char*, 8> kClasses = {"A", "B", "C", "D", "E", "F", "G", "H"};
     const std::string road_class =
         b.choice("class", {kClasses.begin(), kClasses.end()}, "C", "ISO 8608 roughness class");
@@ -109,6 +111,21 @@ class Road final : public ComponentBase<Road> {
     const double n_max = b.real("n_max", "1/m", 2.83, Bounds::positive(), "highest spatial frequency");
     b.require(n_max > n_min, "n_max", "n_max must be above n_min");
     const long long harmonics = b.integer("harmonics", 200, Bounds::closed(1, 100000), "number of harmonics");
+    const double cutoff = b.real("n00", "1/m", 0.011, Bounds::positive(),
+                                 "filtered noise: cut-off spatial frequency n00");
+    const double noise_period = b.real("noise_period", "s", 0.01, Bounds::positive(),
+                                       "filtered noise: sample time of the white noise");
+    if (filtered_noise) {
+      // Eq. 60: z' = -2 pi n00 V z + 2 pi n0 sqrt(Gq(n0) V) w(t), w unit white noise held
+      // over each noise period (variance 1/period). Between samples the filter has a
+      // closed form, so the road is a function of time: no state, no solver restarts.
+      kind_ = Kind::kFilteredNoise;
+      seed_ = seed;
+      pole_ = 2.0 * std::numbers::pi * cutoff * speed;
+      gain_ = 2.0 * std::numbers::pi * 0.1 * std::sqrt(gd0 * speed) / std::sqrt(noise_period);
+      noise_period_ = noise_period;
+      return;
+    }
     if (!chosen) return;
     kind_ = Kind::kIso8608;
     const double dn = (n_max - n_min) / static_cast<double>(harmonics);
@@ -133,6 +150,37 @@ class Road final : public ComponentBase<Road> {
     return sum;
   }
 
+  // The filtered noise at t: the filter's exact response to white-noise samples joined
+  // linearly (band-limited noise whose slope is continuous, so the road has no kinks to
+  // slow the solver), from cached heights at the sample times. The cache grows on demand;
+  // a model's components serve one simulation at a time.
+  double filtered_noise(double time) const {
+    const double t = time - delay_;
+    if (t <= 0.0) return 0.0;
+    const auto sample = static_cast<std::size_t>(t / noise_period_);
+    while (noise_heights_.size() <= sample) {
+      const std::size_t k = noise_heights_.size();
+      noise_heights_.push_back(k == 0 ? 0.0 : noise_response(k - 1, noise_heights_.back(), noise_period_));
+    }
+    return noise_response(sample, noise_heights_[sample],
+                          t - static_cast<double>(sample) * noise_period_);
+  }
+
+  // z(t_k + tau) from z(t_k) for z' = -a z + g w, w linear from w_k to w_k+1 (w_0 = 0).
+  double noise_response(std::size_t k, double start, double tau) const {
+    const double a = pole_, g = gain_;
+    const double w0 = k == 0 ? 0.0 : standard_normal(k - 1);
+    const double slope = (standard_normal(k) - w0) / noise_period_;
+    const double decay = std::exp(-a * tau);
+    return start * decay + g * ((w0 - slope / a) * (1.0 - decay) / a + slope * tau / a);
+  }
+
+  // A standard normal number by Box-Muller from two uniforms of (seed, index).
+  double standard_normal(std::size_t index) const {
+    const double u1 = uniform_from(seed_, 2 * index), u2 = uniform_from(seed_, 2 * index + 1);
+    return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
   double step_height(double t, double previous, double level, double step_time) const {
     if (rise_time_ <= 0.0 || t >= step_time + rise_time_) return level;
     const double s = (t - step_time) / rise_time_;
@@ -143,6 +191,8 @@ class Road final : public ComponentBase<Road> {
   double delay_ = 0.0;
   std::uint64_t seed_ = 1;
   double minimum_ = 0.0, maximum_ = 0.0, period_ = 0.0, first_step_ = 0.0, rise_time_ = 0.0;
+  double pole_ = 0.0, gain_ = 0.0, noise_period_ = 0.0;
+  mutable std::vector<double> noise_heights_;  // filtered heights at the sample times
   std::vector<double> amplitude_, omega_, phase_;
   PortId output_;
   ModeId previous_, level_, step_time_, count_;

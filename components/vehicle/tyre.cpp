@@ -96,6 +96,9 @@ class Tyre final : public ComponentBase<Tyre> {
   void on_zero_crossing(int, int direction, const LocalState& x, Modes& modes) const override {
     contact_.on_zero_crossing(direction, x, modes);
   }
+  void initialize_modes(const LocalState& x, Modes& modes) const override {
+    contact_.initialize_modes(x, modes);
+  }
 
  private:
   VerticalContact contact_;

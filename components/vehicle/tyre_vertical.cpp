@@ -15,7 +15,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
       "  in contact: F = k d - c v_hub (F >= 0, pushes the hub up); airborne: F = 0\n"
       "  damping on the hub velocity only (the road may step); d0 is set by the static-\n"
       "  equilibrium solve; lift-off (F falls to 0) and touch-down (d rises to 0) are events\n"
-      "  load_change = F - k d0: the dynamic tyre load";
+      "  load_change = F - F(t0): the dynamic tyre load";
 
   explicit TyreVertical(Builder& b) : contact_(b) {
     force_ = b.observable("force", "N", "tyre load (vertical force on the hub)");
@@ -36,6 +36,9 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
   }
   void on_zero_crossing(int, int direction, const LocalState& x, Modes& modes) const override {
     contact_.on_zero_crossing(direction, x, modes);
+  }
+  void initialize_modes(const LocalState& x, Modes& modes) const override {
+    contact_.initialize_modes(x, modes);
   }
 
  private:

@@ -5,6 +5,7 @@
 // lift-off (F falls to 0) and touch-down (d rises to 0) are events.
 #pragma once
 
+#include <algorithm>
 #include <span>
 
 #include "framework/component.hpp"
@@ -25,6 +26,7 @@ class VerticalContact {
     static_compression_ = b.differential("d0", "m", d0, 0.01, "static compression");
     b.free_at_rest(static_compression_);
     contact_ = b.mode("contact", 1.0, "1 while the tyre touches the road");
+    start_load_ = b.mode("start_load", 0.0, "tyre load at the start (after any settling)");
     b.zero_crossing("contact");
   }
 
@@ -45,10 +47,14 @@ class VerticalContact {
     return load;
   }
 
-  // The load minus its static value k d0: the dynamic tyre load.
+  // The load minus its value at the start: the dynamic tyre load.
   template <class S>
   S load_change(const Equations<S>& x, const S& load) const {
-    return load - stiffness_ * x.value(static_compression_);
+    return load - x.mode(start_load_);
+  }
+
+  void initialize_modes(const LocalState& x, Modes& modes) const {
+    modes.set(start_load_, std::max(0.0, stiffness_ * compression(x) - damping_ * x.across(hub_)));
   }
 
   void zero_crossings(const LocalState& x, std::span<double> g) const {
@@ -66,7 +72,7 @@ class VerticalContact {
   double stiffness_ = 0.0, damping_ = 0.0;
   PortId hub_, road_;
   VarId hub_position_, static_compression_;
-  ModeId contact_;
+  ModeId contact_, start_load_;
 };
 
 }  // namespace hpsim

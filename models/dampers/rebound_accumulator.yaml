@@ -17,6 +17,7 @@ connections:
 outputs:
   force: damper.force
   stroke: damper.z
+  travel: damper.travel
   velocity: damper.velocity
   p_rebound: damper.rebound
   p_compression: damper.compression

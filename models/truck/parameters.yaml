@@ -1,0 +1,28 @@
+# The four-axle truck of the paper (its Abbreviations table), and what it lacks, chosen
+# with sources in docs/reproduction.md ("Truck parameters").
+m_s: 16000 kg          # paper: sprung mass
+m_us: 500 kg           # paper: unsprung mass per wheel
+k_s_front: 74000 N/m   # paper: suspension stiffness, axles 1-2
+k_s_rear: 82000 N/m    # paper: axles 3-4
+k_us: 400000 N/m       # paper: tyre stiffness
+c_us: 2000 N*s/m       # chosen: the paper's 100,000 N s/m is a damper's value, not a tyre's
+k_ar: 80000 N*m/rad    # paper: anti-roll bar, every axle
+half_track: 1.08 m     # paper: 2d = 2160 mm
+L1: 2.90 m             # paper: axle 1 ahead of the CG
+L3: 1.17 m             # paper: axle 2 ahead of the CG
+L4: 1.82 m             # paper: axle 3 behind the CG
+L2: 3.20 m             # paper: axle 4 behind the CG
+inertia_xx: 5238 kg*m^2    # Chrono MAN 10t 8x8 (10.8 t sprung mass)
+inertia_yy: 43361 kg*m^2
+inertia_zz: 44746 kg*m^2
+mount_height: 0.6 m    # chosen: CG above the suspension mounts and the roll axis
+tyre_radius: 0.499 m   # 335/65R22.5 (Chrono's truck tyre data)
+longitudinal_stiffness: 190 kN   # same source, per unit slip
+cornering_stiffness: 199 kN/rad  # same source
+wheel_inertia: 20 kg*m^2          # chosen: truck wheel and tyre
+speed: 20 m/s          # chosen: 72 km/h
+road_kind: filtered_noise  # the paper's Case 1 road (Eq. 60)
+road_class: C          # Gq(n0) = 256e-6 m^3, the paper's "256 x 10^-6"
+seed: 1
+steer_angle: 0 rad     # front-axle steer step (0: straight driving)
+steer_time: 1 s

@@ -1,0 +1,119 @@
+# The 22-DOF four-axle truck (paper Sec. 4.1, Eqs. 20-34): a 6-DOF body on eight corners
+# (wheel vertical and spin DOF each), anti-roll bars on every axle, the two front axles
+# steered. Wheels: 1 = axle 1 left, 2 = axle 1 right, ..., 8 = axle 4 right. `damper`
+# names the damper subsystem of every corner.
+subsystem: truck
+include_parameters: parameters.yaml
+parameters:
+  damper: proposed_hpd
+  right_track_seed_offset: 1000   # right wheels see another track; 0: a symmetric road
+  # Spring preloads so the body rests level with the dampers at mid-stroke: each axle's
+  # static load, less the gas force on the damper rods. With four axles the loads are not
+  # fixed by statics alone; they are taken proportional to k_i (a + b x_i), the loads of
+  # springs that deflect with a rigid, level body (force and pitch balance fix a, b).
+  rod_gas_force: 4877 N    # (7 MPa - 1 atm) x rod area 7.07 cm^2 (models/dampers)
+  S0: 2 * $k_s_front + 2 * $k_s_rear
+  S1: $k_s_front * ($L1 + $L3) - $k_s_rear * ($L4 + $L2)
+  S2: $k_s_front * ($L1^2 + $L3^2) + $k_s_rear * ($L4^2 + $L2^2)
+  level_a: ($m_s * g_n / 2) / ($S0 - $S1^2 / $S2)
+  level_b: -$level_a * $S1 / $S2
+  preload_1: -($k_s_front * ($level_a + $level_b * $L1) - $rod_gas_force)
+  preload_2: -($k_s_front * ($level_a + $level_b * $L3) - $rod_gas_force)
+  preload_3: -($k_s_rear * ($level_a - $level_b * $L4) - $rod_gas_force)
+  preload_4: -($k_s_rear * ($level_a - $level_b * $L2) - $rod_gas_force)
+components:
+  body: {type: vehicle.rigid_body, mass: $m_s, inertia_xx: $inertia_xx, inertia_yy: $inertia_yy,
+         inertia_zz: $inertia_zz, u0: $speed, carried_mass: 8 * $m_us,
+         points_x: [$L1, $L1, $L3, $L3, -$L4, -$L4, -$L2, -$L2],
+         points_y: [$half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track],
+         points_z: [-$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height]}
+  corner1: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
+  corner2: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
+  corner3: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed}
+  corner4: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
+  corner5: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed}
+  corner6: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
+  corner7: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed}
+  corner8: {subsystem: corner.yaml, damper: $damper, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
+  arb1: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
+  arb2: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
+  arb3: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
+  arb4: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
+  steering: {type: signal.step, height: $steer_angle, time: $steer_time}
+connections:
+  - [body.z1, corner1.body, arb1.left_body]
+  - [corner1.hub, arb1.left_wheel]
+  - [body.x1, corner1.x]
+  - [body.y1, corner1.y]
+  - [body.z2, corner2.body, arb1.right_body]
+  - [corner2.hub, arb1.right_wheel]
+  - [body.x2, corner2.x]
+  - [body.y2, corner2.y]
+  - [body.z3, corner3.body, arb2.left_body]
+  - [corner3.hub, arb2.left_wheel]
+  - [body.x3, corner3.x]
+  - [body.y3, corner3.y]
+  - [body.z4, corner4.body, arb2.right_body]
+  - [corner4.hub, arb2.right_wheel]
+  - [body.x4, corner4.x]
+  - [body.y4, corner4.y]
+  - [body.z5, corner5.body, arb3.left_body]
+  - [corner5.hub, arb3.left_wheel]
+  - [body.x5, corner5.x]
+  - [body.y5, corner5.y]
+  - [body.z6, corner6.body, arb3.right_body]
+  - [corner6.hub, arb3.right_wheel]
+  - [body.x6, corner6.x]
+  - [body.y6, corner6.y]
+  - [body.z7, corner7.body, arb4.left_body]
+  - [corner7.hub, arb4.left_wheel]
+  - [body.x7, corner7.x]
+  - [body.y7, corner7.y]
+  - [body.z8, corner8.body, arb4.right_body]
+  - [corner8.hub, arb4.right_wheel]
+  - [body.x8, corner8.x]
+  - [body.y8, corner8.y]
+  - [steering.y, corner1.steer, corner2.steer, corner3.steer, corner4.steer]
+outputs:
+  body_ax: body.ax
+  body_ay: body.ay
+  body_az: body.az
+  roll_acc: body.roll_acc
+  pitch_acc: body.pitch_acc
+  yaw_acc: body.yaw_acc
+  roll: body.roll
+  pitch: body.pitch
+  yaw_rate: body.r
+  speed: body.u
+  defl_1: corner1.defl
+  defl_2: corner2.defl
+  defl_3: corner3.defl
+  defl_4: corner4.defl
+  defl_5: corner5.defl
+  defl_6: corner6.defl
+  defl_7: corner7.defl
+  defl_8: corner8.defl
+  defl_vel_1: corner1.defl_vel
+  defl_vel_2: corner2.defl_vel
+  defl_vel_3: corner3.defl_vel
+  defl_vel_4: corner4.defl_vel
+  defl_vel_5: corner5.defl_vel
+  defl_vel_6: corner6.defl_vel
+  defl_vel_7: corner7.defl_vel
+  defl_vel_8: corner8.defl_vel
+  tyre_load_1: corner1.tyre_load
+  tyre_load_2: corner2.tyre_load
+  tyre_load_3: corner3.tyre_load
+  tyre_load_4: corner4.tyre_load
+  tyre_load_5: corner5.tyre_load
+  tyre_load_6: corner6.tyre_load
+  tyre_load_7: corner7.tyre_load
+  tyre_load_8: corner8.tyre_load
+  tyre_force_1: corner1.tyre_force
+  tyre_force_2: corner2.tyre_force
+  tyre_force_3: corner3.tyre_force
+  tyre_force_4: corner4.tyre_force
+  tyre_force_5: corner5.tyre_force
+  tyre_force_6: corner6.tyre_force
+  tyre_force_7: corner7.tyre_force
+  tyre_force_8: corner8.tyre_force

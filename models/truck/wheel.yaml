@@ -1,0 +1,28 @@
+# One truck wheel: unsprung mass (vertical), wheel spin, slip tyre, and the road under it.
+# The wheel's mass along x and y moves with the body: the truck adds it to the body's
+# horizontal mass (a mass of its own on the body's imposed x/y nets would raise the DAE's
+# index).
+subsystem: truck_wheel
+include_parameters: parameters.yaml
+parameters:
+  delay: 0 s           # this axle's road delay: distance behind axle 1 / speed
+ports:
+  hub: wheel.p
+  x: tyre.x
+  y: tyre.y
+  steer: tyre.steer
+components:
+  road: {type: vehicle.road, kind: $road_kind, class: $road_class, speed: $speed, delay: $delay,
+         seed: $seed}
+  tyre: {type: vehicle.tyre, stiffness: $k_us, damping: $c_us, radius: $tyre_radius,
+         longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness}
+  wheel: {type: translational.mass, mass: $m_us, gravity: true}
+  spin: {type: rotational.inertia, inertia: $wheel_inertia, w0: $speed / $tyre_radius}
+connections:
+  - [wheel.p, tyre.hub]
+  - [road.y, tyre.road]
+  - [tyre.spin, spin.p]
+outputs:
+  tyre_load: tyre.load_change
+  tyre_force: tyre.force
+  road: road.y

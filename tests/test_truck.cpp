@@ -1,0 +1,87 @@
+// The 22-DOF truck: statics, symmetry, steering; the tyre's lift-off.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "tests/simulation_run.hpp"
+
+namespace hpsim {
+namespace {
+
+// The truck subsystem with every output, for a short run.
+std::string truck_model(const std::string& instance_parameters, const std::string& t_end) {
+  std::string text = "include_parameters: " + std::string(HPSIM_SOURCE_DIR) +
+                     "/models/truck/parameters.yaml\ncomponents:\n  truck: {subsystem: " +
+                     std::string(HPSIM_SOURCE_DIR) + "/models/truck/truck.yaml" +
+                     instance_parameters + "}\noutputs:\n";
+  for (const char* name : {"body_ay", "roll_acc", "yaw_acc", "yaw_rate", "speed"}) {
+    text += fmt::format("  {0}: truck.{0}\n", name);
+  }
+  for (int k = 1; k <= 8; ++k) text += fmt::format("  tyre_force_{0}: truck.tyre_force_{0}\n", k);
+  return text + "simulation: {t_end: " + t_end + ", output_interval: 10 ms, rtol: 1e-6, start: settle}\n";
+}
+
+TEST(Truck, StaticWheelLoadsCarryTheWeightAndBalanceThePitch) {
+  const auto run = testing::simulate_text(truck_model(", road_kind: sine, speed: 20 m/s", "0.05 s"));
+  // The sine road starts at zero height: at t0 the truck rests on level ground.
+  const double axle_x[4] = {2.90, 1.17, -1.82, -3.20};
+  double total = 0.0, moment = 0.0;
+  for (int k = 1; k <= 8; ++k) {
+    const double load = run.column(fmt::format("tyre_force_{}", k)).front();
+    EXPECT_GT(load, 10e3) << "wheel " << k;
+    total += load;
+    moment += load * axle_x[(k - 1) / 2];
+  }
+  const double weight = (16000.0 + 8 * 500.0) * 9.80665;
+  EXPECT_NEAR(total, weight, 1e-3 * weight);
+  // Pitch balance about the CG: the loads' moment is that of the unsprung weights, plus
+  // the rolling resistance (0.6 % of the load) acting at the 0.6 m mount height, about
+  // 8 x 150 N x 0.6 m; a load distribution off by 1 % of the weight would miss by ~6 kN m.
+  double unsprung_moment = 0.0;
+  for (double x : axle_x) unsprung_moment += 2 * 500.0 * 9.80665 * x;
+  EXPECT_NEAR(moment, unsprung_moment, 8 * 0.006 * 25e3 * 0.6 * 1.2);
+}
+
+TEST(Truck, StraightDrivingOnASymmetricRoadStaysInTheVerticalPlane) {
+  const auto run = testing::simulate_text(truck_model(", right_track_seed_offset: 0", "2 s"));
+  for (const char* lateral : {"body_ay", "roll_acc", "yaw_acc"}) {
+    const auto values = run.column(lateral);
+    EXPECT_LT(*std::max_element(values.begin(), values.end(), [](double a, double b) {
+      return std::fabs(a) < std::fabs(b);
+    }), 1e-6) << lateral;
+  }
+}
+
+TEST(Truck, AStepSteerToTheLeftYawsToTheLeft) {
+  const auto run = testing::simulate_text(
+      truck_model(", right_track_seed_offset: 0, steer_angle: 0.02 rad, steer_time: 0.5 s", "2 s"));
+  const auto yaw_rate = run.column("yaw_rate");
+  EXPECT_NEAR(yaw_rate[40], 0.0, 1e-6);  // before the step (t = 0.4 s)
+  EXPECT_GT(yaw_rate.back(), 0.01);      // z up: a left turn has a positive yaw rate
+}
+
+TEST(Tyre, LiftsOffWithZeroForceAndTouchesDownAgain) {
+  const auto run = testing::simulate_text(R"(
+components:
+  road: {type: vehicle.road, kind: sine, amplitude: 0.1 m, frequency: 4 Hz}
+  tyre: {type: vehicle.tyre_vertical, stiffness: 200 kN/m, damping: 500 N*s/m}
+  wheel: {type: translational.mass, mass: 100 kg, gravity: true}
+connections:
+  - [road.y, tyre.road]
+  - [tyre.hub, wheel.p]
+outputs: {force: tyre.force}
+simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
+)");
+  const auto force = run.column("force");
+  const auto airborne = std::count_if(force.begin(), force.end(), [](double f) { return f == 0.0; });
+  EXPECT_GT(airborne, 50);                              // it left the road ...
+  EXPECT_GT(run.statistics.zero_crossing_events, 4);    // ... several times
+  EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // and landed
+  for (double f : force) EXPECT_GE(f, 0.0);             // never pulling on the road
+}
+
+}  // namespace
+}  // namespace hpsim
