@@ -85,3 +85,47 @@ simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+TEST(Truck, WithoutDampingItConservesEnergy) {
+  // Linear dampers set to zero, no tyre damping, rolling resistance or slip stiffness,
+  // a flat road: the truck dropped onto its tyres (start: given) swings without losing
+  // energy. Every storage element reports an `energy` observable; their sum is constant.
+  std::string text = "include_parameters: " + std::string(HPSIM_SOURCE_DIR) +
+                     "/models/truck/parameters.yaml\ncomponents:\n  truck: {subsystem: " +
+                     std::string(HPSIM_SOURCE_DIR) +
+                     "/models/truck/truck.yaml, damper: linear, c_us: 0 N*s/m, road_kind: sine, "
+                     "speed: 1 m/s, rod_gas_force: 0 N, longitudinal_stiffness: 1e-6 N, "
+                     "cornering_stiffness: 1e-6 N/rad}\n"
+                     "simulation: {t_end: 2 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-9}\n";
+  LoadOptions options;
+  for (int k = 1; k <= 8; ++k) {
+    options.overrides.emplace_back(fmt::format("truck.corner{}.damper.damping", k), "0 N*s/m");
+    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.tyre.rolling_resistance", k), "0");
+    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
+  }
+  const auto run = testing::simulate_model(load_model_from_string(text, "energy.yaml", options));
+  std::vector<int> energies;
+  for (std::size_t i = 0; i < run.model.outputs.size(); ++i) {
+    if (run.model.outputs[i].name.ends_with(".energy")) energies.push_back(static_cast<int>(i));
+  }
+  ASSERT_GE(energies.size(), 8u * 4u + 2u);  // springs, tyres, masses, spins, bars, body
+  std::vector<double> total;
+  for (const auto& row : run.recorder.rows) {
+    double sum = 0.0;
+    for (int i : energies) sum += row[i];
+    total.push_back(sum);
+  }
+  const int body_energy = run.output("truck.body.energy");
+  double exchanged = 0.0;
+  for (const auto& row : run.recorder.rows) {
+    exchanged = std::max(exchanged, std::fabs(row[body_energy] - run.recorder.rows[0][body_energy]));
+  }
+  EXPECT_GT(exchanged, 1e3);  // it did swing: kJ moved between the body and the springs
+  for (double value : total) EXPECT_NEAR(value, total.front(), 1e-5 * exchanged);
+}
+
+}  // namespace
+}  // namespace hpsim

@@ -37,6 +37,7 @@ class Inertia final : public ComponentBase<Inertia<Axis>> {
                                "position");
     acceleration_ = b.observable(Axis::kAcceleration, Axis::kAccelerationUnit, "acceleration");
     velocity_ = b.observable(Axis::kVelocity, Axis::kVelocityUnit, "velocity");
+    energy_ = b.observable("energy", "J", "kinetic plus potential energy (m g x)");
   }
 
   template <class S>
@@ -46,6 +47,7 @@ class Inertia final : public ComponentBase<Inertia<Axis>> {
     x.set_residual(position_, x.derivative(position_) - v);
     x.observe(acceleration_, x.across_derivative(port_));
     x.observe(velocity_, v);
+    x.observe(energy_, 0.5 * inertia_ * v * v + weight_ * x.value(position_));
   }
 
  private:
@@ -53,7 +55,7 @@ class Inertia final : public ComponentBase<Inertia<Axis>> {
   double weight_ = 0.0;
   PortId port_;
   VarId position_;
-  ObservableId acceleration_, velocity_;
+  ObservableId acceleration_, velocity_, energy_;
 };
 
 }  // namespace hpsim

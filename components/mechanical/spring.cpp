@@ -32,6 +32,7 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
     b.free_at_rest(deflection_);
     effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "tension");
     travel_ = b.observable("travel", Axis::kPositionUnit, "deflection since the start");
+    energy_ = b.observable("energy", "J", "stored energy k s^2 / 2 + f0 s");
     start_deflection_ = b.mode("start_deflection", s0, "deflection at the start");
   }
 
@@ -42,6 +43,8 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
     x.set_residual(deflection_, x.derivative(deflection_) - (x.across(b_) - x.across(a_)));
     x.observe(effort_, tension);
     x.observe(travel_, x.value(deflection_) - x.mode(start_deflection_));
+    const S& s = x.value(deflection_);
+    x.observe(energy_, 0.5 * stiffness_ * s * s + preload_ * s);
   }
 
   // The start deflection may come from the static-equilibrium solve.
@@ -54,7 +57,7 @@ class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
   double preload_ = 0.0;
   PortId a_, b_;
   VarId deflection_;
-  ObservableId effort_, travel_;
+  ObservableId effort_, travel_, energy_;
   ModeId start_deflection_;
 };
 

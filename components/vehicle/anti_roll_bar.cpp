@@ -24,6 +24,7 @@ class AntiRollBar final : public ComponentBase<AntiRollBar> {
     right_wheel_ = b.port("right_wheel", Domain::kTranslational, "wheel side, right");
     twist_ = b.differential("twist", "rad", 0.0, 0.01, "bar twist");
     force_ = b.observable("force", "N", "link force on the left (tension)");
+    energy_ = b.observable("energy", "J", "energy in the bar, k_ar twist^2 / 2");
   }
 
   template <class S>
@@ -35,13 +36,14 @@ class AntiRollBar final : public ComponentBase<AntiRollBar> {
     apply_tension(x, left_wheel_, left_body_, force);
     apply_tension(x, right_wheel_, right_body_, S(-force));
     x.observe(force_, force);
+    x.observe(energy_, 0.5 * stiffness_ * x.value(twist_) * x.value(twist_));
   }
 
  private:
   double stiffness_ = 0.0, track_ = 0.0;
   PortId left_body_, left_wheel_, right_body_, right_wheel_;
   VarId twist_;
-  ObservableId force_;
+  ObservableId force_, energy_;
 };
 
 }  // namespace hpsim

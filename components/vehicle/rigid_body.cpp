@@ -26,7 +26,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
   static constexpr const char* kDescription =
       "Rigid body, 6 DOF; x forward, y left, z up; ZYX Euler angles (psi, theta, phi).\n"
       "  m (dv/dt + omega x v) = sum F_k + m R^T g          (body axes, v = (u, v, w))\n"
-      "    (m + carried_mass in the x and y rows: masses moving with the body horizontally)\n"
+      "    carried_mass (wheels moving with the body along x, y) adds to m in the x and y rows\n"
+      "    and in the omega x v terms of the z row, so those terms still do no work\n"
       "  I domega/dt + omega x (I omega) = sum r_k x F_k    (omega = (p, q, r))\n"
       "  phi' = p + (q sin phi + r cos phi) tan theta,  theta' = q cos phi - r sin phi,\n"
       "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
@@ -132,10 +133,14 @@ class RigidBody final : public ComponentBase<RigidBody> {
     const S acceleration[3] = {x.derivative(velocity_[0]) + q * w - r * v,
                                x.derivative(velocity_[1]) + r * u - p * w,
                                x.derivative(velocity_[2]) + p * v - q * u};
-    for (int i = 0; i < 3; ++i) {
-      const double mass = i < 2 ? horizontal_mass_ : mass_;
-      x.set_residual(velocity_[i], mass * (acceleration[i] - gravity[i]) - force[i]);
-    }
+    // The carried mass moves with the body along x and y: it takes part in the x and y
+    // balances and, so that the Coriolis terms still do no work, in the w equation's
+    // omega x v terms; the vertical inertia and weight are the body's own.
+    const double carried = horizontal_mass_;
+    x.set_residual(velocity_[0], carried * acceleration[0] - mass_ * gravity[0] - force[0]);
+    x.set_residual(velocity_[1], carried * acceleration[1] - mass_ * gravity[1] - force[1]);
+    x.set_residual(velocity_[2], mass_ * (x.derivative(velocity_[2]) - gravity[2]) +
+                                     carried * (p * v - q * u) - force[2]);
     // I omega' + omega x (I omega) = M, with the xz product of inertia.
     const double ixx = inertia_[0], iyy = inertia_[1], izz = inertia_[2], ixz = inertia_xz_;
     const S dp = x.derivative(rate_[0]), dq = x.derivative(rate_[1]), dr = x.derivative(rate_[2]);
@@ -160,7 +165,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
       x.observe(angular_acceleration_[0], dp);
       x.observe(angular_acceleration_[1], dq);
       x.observe(angular_acceleration_[2], dr);
-      const S kinetic = 0.5 * mass_ * (u * u + v * v + w * w) +
+      const S kinetic = 0.5 * horizontal_mass_ * (u * u + v * v) + 0.5 * mass_ * w * w +
                         0.5 * (ixx * p * p + iyy * q * q + izz * r * r) - ixz * p * r;
       x.observe(energy_, kinetic + mass_ * gravity_ * x.value(position_[2]));
     }

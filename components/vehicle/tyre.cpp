@@ -48,6 +48,7 @@ class Tyre final : public ComponentBase<Tyre> {
     force_y_ = b.observable("fy", "N", "lateral force on the body (body axes)");
     load_ = b.observable("force", "N", "tyre load (vertical)");
     load_change_ = b.observable("load_change", "N", "tyre load minus the static load");
+    energy_ = b.observable("energy", "J", "energy in the tyre's radial spring");
     slip_ratio_ = b.observable("slip_ratio", "1", "longitudinal slip kappa");
     slip_angle_ = b.observable("slip_angle", "rad", "slip angle alpha");
   }
@@ -66,9 +67,12 @@ class Tyre final : public ComponentBase<Tyre> {
     S longitudinal = longitudinal_stiffness_ * kappa;
     S lateral = dugoff_ ? -cornering_stiffness_ * tan_alpha : -cornering_stiffness_ * atan(tan_alpha);
     if (dugoff_) {
+      // A tyre pulled off the road (negative load while the contact law still holds)
+      // has no grip.
+      const S grip_load = load > 0.0 ? load : S(0.0);
       const S demand = sqrt(longitudinal * longitudinal + lateral * lateral);
       if (demand > 1e-9) {
-        const S lambda = friction_ * load / (2.0 * demand);
+        const S lambda = friction_ * grip_load / (2.0 * demand);
         if (lambda < 1.0) {
           const S scale = lambda * (2.0 - lambda);
           longitudinal = longitudinal * scale;
@@ -86,6 +90,7 @@ class Tyre final : public ComponentBase<Tyre> {
     x.observe(force_y_, fy);
     x.observe(load_, load);
     x.observe(load_change_, contact_.load_change(x, load));
+    x.observe(energy_, contact_.energy(x));
     x.observe(slip_ratio_, kappa);
     x.observe(slip_angle_, atan(tan_alpha));
   }
@@ -106,7 +111,7 @@ class Tyre final : public ComponentBase<Tyre> {
   bool dugoff_ = true;
   double friction_ = 0.9, rolling_resistance_ = 0.0, slip_velocity_ = 0.5;
   PortId longitudinal_, lateral_, spin_, steer_;
-  ObservableId force_x_, force_y_, load_, load_change_, slip_ratio_, slip_angle_;
+  ObservableId force_x_, force_y_, load_, load_change_, slip_ratio_, slip_angle_, energy_;
 };
 
 }  // namespace hpsim

@@ -20,6 +20,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
   explicit TyreVertical(Builder& b) : contact_(b) {
     force_ = b.observable("force", "N", "tyre load (vertical force on the hub)");
     load_change_ = b.observable("load_change", "N", "tyre load minus the static load");
+    energy_ = b.observable("energy", "J", "energy in the tyre's radial spring");
     compression_ = b.observable("compression", "m", "tyre compression");
   }
 
@@ -28,6 +29,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
     const S load = contact_.apply(x);
     x.observe(force_, load);
     x.observe(load_change_, contact_.load_change(x, load));
+    x.observe(energy_, contact_.energy(x));
     x.observe(compression_, contact_.compression(x));
   }
 
@@ -43,7 +45,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
 
  private:
   VerticalContact contact_;
-  ObservableId force_, load_change_, compression_;
+  ObservableId force_, load_change_, compression_, energy_;
 };
 
 }  // namespace hpsim

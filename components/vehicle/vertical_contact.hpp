@@ -53,8 +53,18 @@ class VerticalContact {
     return load - x.mode(start_load_);
   }
 
+  // A tyre that starts above the road starts airborne.
   void initialize_modes(const LocalState& x, Modes& modes) const {
-    modes.set(start_load_, std::max(0.0, stiffness_ * compression(x) - damping_ * x.across(hub_)));
+    const double load = stiffness_ * compression(x) - damping_ * x.across(hub_);
+    modes.set(contact_, load > 0.0 ? 1.0 : 0.0);
+    modes.set(start_load_, std::max(0.0, load));
+  }
+
+  // Energy stored in the tyre's spring: k d^2 / 2 while in contact.
+  template <class S>
+  S energy(const Equations<S>& x) const {
+    const S d = compression(x);
+    return x.mode(contact_) > 0.5 ? 0.5 * stiffness_ * d * d : S(0.0);
   }
 
   void zero_crossings(const LocalState& x, std::span<double> g) const {

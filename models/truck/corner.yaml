@@ -16,7 +16,11 @@ ports:
 components:
   spring: {type: translational.spring, stiffness: $k_s, preload: $spring_preload}
   damper: {subsystem: ../dampers/$damper.yaml}
-  wheel: {subsystem: wheel.yaml, delay: $delay, seed: $seed}
+  # Subsystems do not inherit parameters: everything the wheel uses is passed down.
+  wheel: {subsystem: wheel.yaml, delay: $delay, seed: $seed, m_us: $m_us, k_us: $k_us,
+          c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness,
+          cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed,
+          road_kind: $road_kind, road_class: $road_class}
 connections:
   - [spring.b, damper.upper]
   - [spring.a, damper.lower, wheel.hub]
