@@ -26,7 +26,8 @@ class Road final : public ComponentBase<Road> {
       "  kind iso8608: z = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),\n"
       "    Gd(n) = Gd(0.1) (n/0.1)^-2, Gd(0.1) = 16e-6 m^3 for class A, x4 per class B..H\n"
       "  kind filtered_noise (paper Eq. 60): z' = -2 pi n00 V z + 2 pi n0 sqrt(Gd(n0) V) w,\n"
-      "    w unit white noise sampled every noise_period, joined linearly; n0 = 0.1 1/m\n"
+      "    w unit white noise sampled every noise_period, joined by a Catmull-Rom cubic\n"
+      "    (continuous slope: the road is C2); n0 = 0.1 1/m\n"
       "  kind sine: amplitude sin(2 pi frequency (t - delay) + phase)\n"
       "  delay: a rear axle sees the front's road delayed by its distance / speed";
 
@@ -151,9 +152,9 @@ class Road final : public ComponentBase<Road> {
   }
 
   // The filtered noise at t: the filter's exact response to white-noise samples joined
-  // linearly (band-limited noise whose slope is continuous, so the road has no kinks to
-  // slow the solver), from cached heights at the sample times. The cache grows on demand;
-  // a model's components serve one simulation at a time.
+  // by a Catmull-Rom cubic, whose slope is continuous: the road is then C2, with no kinks
+  // for the solver to resolve. Heights at the sample times are cached as they are needed
+  // (a model's components serve one simulation at a time).
   double filtered_noise(double time) const {
     const double t = time - delay_;
     if (t <= 0.0) return 0.0;
@@ -166,13 +167,29 @@ class Road final : public ComponentBase<Road> {
                           t - static_cast<double>(sample) * noise_period_);
   }
 
-  // z(t_k + tau) from z(t_k) for z' = -a z + g w, w linear from w_k to w_k+1 (w_0 = 0).
+  // The noise at sample j: 0 at and before the first, then unit normals.
+  double noise_sample(long long j) const {
+    return j <= 0 ? 0.0 : standard_normal(static_cast<std::size_t>(j - 1));
+  }
+
+  // z(t_k + tau) from z(t_k) for z' = -a z + g w(tau), w the cubic through the samples
+  // k-1 .. k+2: a polynomial particular solution plus the decaying homogeneous part.
   double noise_response(std::size_t k, double start, double tau) const {
+    const auto j = static_cast<long long>(k);
+    const double w0 = noise_sample(j - 1), w1 = noise_sample(j), w2 = noise_sample(j + 1),
+                 w3 = noise_sample(j + 2);
+    const double period = noise_period_;
+    const double c[4] = {w1, 0.5 * (w2 - w0) / period,
+                         0.5 * (2 * w0 - 5 * w1 + 4 * w2 - w3) / (period * period),
+                         0.5 * (-w0 + 3 * w1 - 3 * w2 + w3) / (period * period * period)};
     const double a = pole_, g = gain_;
-    const double w0 = k == 0 ? 0.0 : standard_normal(k - 1);
-    const double slope = (standard_normal(k) - w0) / noise_period_;
-    const double decay = std::exp(-a * tau);
-    return start * decay + g * ((w0 - slope / a) * (1.0 - decay) / a + slope * tau / a);
+    double d[4];
+    d[3] = g * c[3] / a;
+    d[2] = (g * c[2] - 3.0 * d[3]) / a;
+    d[1] = (g * c[1] - 2.0 * d[2]) / a;
+    d[0] = (g * c[0] - d[1]) / a;
+    const double particular = d[0] + tau * (d[1] + tau * (d[2] + tau * d[3]));
+    return particular + (start - d[0]) * std::exp(-a * tau);
   }
 
   // A standard normal number by Box-Muller from two uniforms of (seed, index).
