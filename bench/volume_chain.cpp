@@ -218,9 +218,10 @@ class HandCodedChain {
       }
     }
     ida_ = IDACreate(context_);
-    check(IDAInit(ida_, formulation_ == Formulation::kMinimal ? residual_minimal : residual_as_hpsim,
-                  0.0, y_, yp_),
-          "IDAInit");
+    check(
+        IDAInit(ida_, formulation_ == Formulation::kMinimal ? residual_minimal : residual_as_hpsim,
+                0.0, y_, yp_),
+        "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
     check(IDASVtolerances(ida_, spec.rtol, atol), "IDASVtolerances");
     check(IDASetId(ida_, differential), "IDASetId");
@@ -279,7 +280,8 @@ class HandCodedChain {
 
  private:
   static void check(int flag, const char* call) {
-    if (flag < 0) throw std::runtime_error(fmt::format("hand-coded chain: {} failed ({})", call, flag));
+    if (flag < 0)
+      throw std::runtime_error(fmt::format("hand-coded chain: {} failed ({})", call, flag));
   }
 
   // kAsHpsim: where the two source flows sit, after the N + 2 net pressures.
@@ -322,8 +324,7 @@ class HandCodedChain {
 
   // Unknowns: P_0..P_{N+1}, q_supply, q_tank. Rows: the N + 2 net balances, then the
   // two imposed pressures, as hpsim orders them.
-  static int residual_as_hpsim(sunrealtype /*t*/, N_Vector y, N_Vector yp, N_Vector r,
-                               void* user) {
+  static int residual_as_hpsim(sunrealtype /*t*/, N_Vector y, N_Vector yp, N_Vector r, void* user) {
     const auto& chain = *static_cast<const HandCodedChain*>(user);
     const sunindextype n = chain.volumes_;
     const double* p = N_VGetArrayPointer(y);
@@ -402,8 +403,7 @@ class HandCodedChain {
   }
 
   static int jacobian(sunrealtype /*t*/, sunrealtype cj, N_Vector y, N_Vector /*yp*/,
-                      N_Vector /*r*/, SUNMatrix matrix, void* user, N_Vector, N_Vector,
-                      N_Vector) {
+                      N_Vector /*r*/, SUNMatrix matrix, void* user, N_Vector, N_Vector, N_Vector) {
     auto& chain = *static_cast<HandCodedChain*>(user);
     // IDA zeroes the matrix before this call, for CSC including its pattern, so the
     // pattern is written again together with the values.
@@ -529,36 +529,41 @@ double ns_per_step_and_volume(const Measurement& m, int volumes) {
 }
 
 void print_results(const std::vector<CaseResult>& results, const ChainSpec& spec, int repeats) {
-  std::printf("volume chain: supply %g bar -> orifice -> N x (volume %g L -> orifice) -> tank "
-              "%g bar\n",
-              spec.supply_pressure / 1e5, spec.volume * 1e3, spec.tank_pressure / 1e5);
-  std::printf("orifices %g mm, cq %g; t_end %g s, outputs every %g s, rtol %g, atol %g x nominal; "
-              "linear solver %s; times are medians of %d runs\n",
-              spec.orifice_diameter * 1e3, spec.discharge_coefficient, spec.t_end,
-              spec.output_interval, spec.rtol, spec.atol, spec.linear_solver.c_str(), repeats);
+  std::printf(
+      "volume chain: supply %g bar -> orifice -> N x (volume %g L -> orifice) -> tank "
+      "%g bar\n",
+      spec.supply_pressure / 1e5, spec.volume * 1e3, spec.tank_pressure / 1e5);
+  std::printf(
+      "orifices %g mm, cq %g; t_end %g s, outputs every %g s, rtol %g, atol %g x nominal; "
+      "linear solver %s; times are medians of %d runs\n",
+      spec.orifice_diameter * 1e3, spec.discharge_coefficient, spec.t_end, spec.output_interval,
+      spec.rtol, spec.atol, spec.linear_solver.c_str(), repeats);
 
   std::printf("\nhpsim against the hand-coded program (minimal unknowns):\n\n");
-  std::printf("| N | unknowns hpsim / hand | hpsim [ms] | hand-coded [ms] | ratio | "
-              "ratio of fastest runs | steps hpsim / hand | residual evals hpsim / hand | "
-              "Jacobian evals hpsim / hand | max rel. diff. of final p |\n");
+  std::printf(
+      "| N | unknowns hpsim / hand | hpsim [ms] | hand-coded [ms] | ratio | "
+      "ratio of fastest runs | steps hpsim / hand | residual evals hpsim / hand | "
+      "Jacobian evals hpsim / hand | max rel. diff. of final p |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const CaseResult& r : results) {
     const auto& f = r.framework.statistics;
     const auto& h = r.minimal.statistics;
-    std::printf("| %d | %zu / %zu | %.2f | %.2f | %.2f | %.2f | %ld / %ld | %ld / %ld | %ld / %ld | "
-                "%.1e |\n",
-                r.volumes, f.unknowns, h.unknowns, r.framework.median_ms(), r.minimal.median_ms(),
-                r.framework.median_ms() / r.minimal.median_ms(),
-                r.framework.fastest_ms() / r.minimal.fastest_ms(), f.steps, h.steps,
-                f.residual_evaluations, h.residual_evaluations, f.jacobian_evaluations,
-                h.jacobian_evaluations,
-                final_relative_difference(r.framework.last_outputs, r.minimal.last_outputs));
+    std::printf(
+        "| %d | %zu / %zu | %.2f | %.2f | %.2f | %.2f | %ld / %ld | %ld / %ld | %ld / %ld | "
+        "%.1e |\n",
+        r.volumes, f.unknowns, h.unknowns, r.framework.median_ms(), r.minimal.median_ms(),
+        r.framework.median_ms() / r.minimal.median_ms(),
+        r.framework.fastest_ms() / r.minimal.fastest_ms(), f.steps, h.steps, f.residual_evaluations,
+        h.residual_evaluations, f.jacobian_evaluations, h.jacobian_evaluations,
+        final_relative_difference(r.framework.last_outputs, r.minimal.last_outputs));
   }
 
-  std::printf("\nhpsim against the hand-coded program with hpsim's unknowns (same steps expected):\n\n");
-  std::printf("| N | unknowns | hpsim [ms] | hand-coded, hpsim's unknowns [ms] | ratio | "
-              "steps hpsim / hand | residual evals hpsim / hand | Jacobian evals hpsim / hand | "
-              "max rel. diff. of final p |\n");
+  std::printf(
+      "\nhpsim against the hand-coded program with hpsim's unknowns (same steps expected):\n\n");
+  std::printf(
+      "| N | unknowns | hpsim [ms] | hand-coded, hpsim's unknowns [ms] | ratio | "
+      "steps hpsim / hand | residual evals hpsim / hand | Jacobian evals hpsim / hand | "
+      "max rel. diff. of final p |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const CaseResult& r : results) {
     const auto& f = r.framework.statistics;
@@ -572,8 +577,9 @@ void print_results(const std::vector<CaseResult>& results, const ChainSpec& spec
   }
 
   std::printf("\ngrowth with N (ns per step per volume: flat = linear cost):\n\n");
-  std::printf("| N | load netlist [ms] | System construction [ms] | hpsim | hand, minimal | "
-              "hand, hpsim's unknowns | volumes above 2 bar at t_end |\n");
+  std::printf(
+      "| N | load netlist [ms] | System construction [ms] | hpsim | hand, minimal | "
+      "hand, hpsim's unknowns | volumes above 2 bar at t_end |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const CaseResult& r : results) {
     const auto& last = r.framework.last_outputs.rows.back();
@@ -601,7 +607,8 @@ void run_only(const ChainSpec& spec, std::string_view solver, int repeats) {
       measurement.wall_ms.push_back(milliseconds_since(start));
     }
   } else {
-    const Formulation formulation = solver == "minimal" ? Formulation::kMinimal : Formulation::kAsHpsim;
+    const Formulation formulation =
+        solver == "minimal" ? Formulation::kMinimal : Formulation::kAsHpsim;
     for (int r = 0; r < repeats; ++r) run_hand_coded(spec, formulation, measurement);
   }
   std::printf("%.*s, N = %d: %.3f ms (median of %d), %ld steps, %ld residuals, %ld Jacobians\n",

@@ -98,20 +98,25 @@ int run_batch(const BatchOptions& options) {
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (static_cast<int>(i % share_count) == share_index) mine.push_back(&all[i]);
   }
-  const int jobs = options.jobs > 0 ? options.jobs
-                                    : (ranks.size > 1 ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const int jobs =
+      options.jobs > 0
+          ? options.jobs
+          : (ranks.size > 1 ? 1
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   Progress progress(mine.size(), ranks.rank);
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
       const auto start = std::chrono::steady_clock::now();
       const CaseResult result = run_case(study, *mine[i], directory);
-      progress.finished(mine[i]->name, result.ok, result.error,
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      progress.finished(
+          mine[i]->name, result.ok, result.error,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t) threads.emplace_back(worker);
+  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t)
+    threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
 
   long failed = static_cast<long>(progress.failed());
@@ -124,10 +129,10 @@ int run_batch(const BatchOptions& options) {
 #endif
   int status = failed == 0 ? 0 : 1;
   if (options.shard_count > 0) {
-    std::cout << fmt::format("shard {}/{}: {} cases in {}, {} failed; combine the shards with "
-                             "`hpsim merge {} DIR...`\n",
-                             options.shard_index, options.shard_count, mine.size(), directory,
-                             failed, options.study);
+    std::cout << fmt::format(
+        "shard {}/{}: {} cases in {}, {} failed; combine the shards with "
+        "`hpsim merge {} DIR...`\n",
+        options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
   } else if (ranks.rank == 0) {
     const int missing = write_summary(study, {directory}, directory);
     std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",

@@ -9,8 +9,8 @@ namespace hpsim::cli {
 struct BatchOptions {
   std::string study;
   std::string output_directory;
-  int jobs = 0;           // 0: all cores
-  int shard_index = 0;    // 1-based; 0: no sharding
+  int jobs = 0;         // 0: all cores
+  int shard_index = 0;  // 1-based; 0: no sharding
   int shard_count = 0;
 };
 

@@ -1,14 +1,12 @@
 // hpsim command line: run, check, list, describe.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-
-#include <chrono>
-#include <cstdio>
-#include <iostream>
-
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 
 #include "cli/batch.hpp"
 #include "framework/csv_table.hpp"
@@ -33,7 +31,8 @@ std::vector<std::pair<std::string, std::string>> parse_overrides(
   for (const std::string& setting : settings) {
     const std::size_t equals = setting.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == setting.size()) {
-      throw CLI::ValidationError("--set", fmt::format("'{}' is not of the form name=value", setting));
+      throw CLI::ValidationError("--set",
+                                 fmt::format("'{}' is not of the form name=value", setting));
     }
     overrides.emplace_back(setting.substr(0, equals), setting.substr(equals + 1));
   }
@@ -53,8 +52,8 @@ LoadOptions make_options(const std::vector<std::string>& settings, const std::st
   return options;
 }
 
-int command_run(const std::string& model_path, std::string output_path,
-                const LoadOptions& options, bool quiet, bool metrics, const std::string& metrics_from) {
+int command_run(const std::string& model_path, std::string output_path, const LoadOptions& options,
+                bool quiet, bool metrics, const std::string& metrics_from) {
   const auto start = std::chrono::steady_clock::now();
   const hpsim::Model model = hpsim::load_model(model_path, options);
   hpsim::System system(model);
@@ -190,7 +189,9 @@ int main(int argc, char** argv) {
   };
 
   CLI::App* run = app.add_subcommand("run", "simulate a netlist and write its outputs to CSV");
-  run->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
+  run->add_option("model", model_path, "netlist file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("-o,--output", output_path, "CSV file (default: <model name>.csv)");
   run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
@@ -202,7 +203,9 @@ int main(int argc, char** argv) {
   add_plugin_option(run);
 
   CLI::App* check = app.add_subcommand("check", "load and validate a netlist, print its size");
-  check->add_option("model", model_path, "netlist file (.yaml)")->required()->check(CLI::ExistingFile);
+  check->add_option("model", model_path, "netlist file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   add_plugin_option(check);
 
@@ -220,7 +223,8 @@ int main(int argc, char** argv) {
               force_column = "force";
   CLI::App* loop = app.add_subcommand("loop", "F-V / F-D loop metrics of a damper rig run");
   loop->add_option("csv", csv_path, "CSV written by `run`")->required()->check(CLI::ExistingFile);
-  loop->add_option("--period", period, "period of the stroke, e.g. '(1/3) s' or 0.3333")->required();
+  loop->add_option("--period", period, "period of the stroke, e.g. '(1/3) s' or 0.3333")
+      ->required();
   loop->add_option("--at", at_velocity, "velocity at which branch forces are read (0.34 m/s)");
   loop->add_option("--displacement", displacement_column, "displacement column (displacement)");
   loop->add_option("--velocity", velocity_column, "velocity column (velocity)");
@@ -228,23 +232,31 @@ int main(int argc, char** argv) {
 
   hpsim::cli::BatchOptions batch_options;
   std::string shard;
-  CLI::App* batch = app.add_subcommand("batch", "run a study's cases in parallel, write its summary");
-  batch->add_option("study", batch_options.study, "study file (.yaml)")->required()->check(CLI::ExistingFile);
+  CLI::App* batch =
+      app.add_subcommand("batch", "run a study's cases in parallel, write its summary");
+  batch->add_option("study", batch_options.study, "study file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   batch->add_option("-j,--jobs", batch_options.jobs, "cases at a time (default: all cores)")
       ->check(CLI::PositiveNumber);
-  batch->add_option("-o,--output", batch_options.output_directory, "results folder (default: <study>_results)");
+  batch->add_option("-o,--output", batch_options.output_directory,
+                    "results folder (default: <study>_results)");
   batch->add_option("--shard", shard, "run only shard k of N (k/N), for job arrays; then `merge`");
   add_plugin_option(batch);
 
   std::string merge_study, merge_output;
   std::vector<std::string> merge_directories;
-  CLI::App* merge = app.add_subcommand("merge", "summary of a study from the case folders of its shards");
-  merge->add_option("study", merge_study, "study file (.yaml)")->required()->check(CLI::ExistingFile);
+  CLI::App* merge =
+      app.add_subcommand("merge", "summary of a study from the case folders of its shards");
+  merge->add_option("study", merge_study, "study file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   merge->add_option("directories", merge_directories, "results folders of the shards")->required();
   merge->add_option("-o,--output", merge_output, "where summary.csv and summary.md go")->required();
 
   std::vector<std::string> plot_arguments;
-  CLI::App* plot = app.add_subcommand("plot", "figures (PNG/SVG): time, spectrum, loop, bars; see `hpsim plot --help`");
+  CLI::App* plot = app.add_subcommand(
+      "plot", "figures (PNG/SVG): time, spectrum, loop, bars; see `hpsim plot --help`");
   plot->prefix_command();
   plot->allow_extras();
 
@@ -256,9 +268,10 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
-    std::cerr << fmt::format("hpsim: error: unknown command '{}' (commands: run, check, list, "
-                             "describe, loop, batch, merge, plot; see --help)\n",
-                             argv[1]);
+    std::cerr << fmt::format(
+        "hpsim: error: unknown command '{}' (commands: run, check, list, "
+        "describe, loop, batch, merge, plot; see --help)\n",
+        argv[1]);
     return 2;
   }
   // `plot` hands everything after it to the plotting tool, --help included.
@@ -276,8 +289,9 @@ int main(int argc, char** argv) {
 
   try {
     for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
-    if (run->parsed()) return command_run(model_path, output_path, make_options(settings, t_end), quiet, metrics,
-                                         metrics_from);
+    if (run->parsed())
+      return command_run(model_path, output_path, make_options(settings, t_end), quiet, metrics,
+                         metrics_from);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
@@ -290,8 +304,10 @@ int main(int argc, char** argv) {
           batch_options.shard_count = 0;
         }
         if (slash == std::string::npos || batch_options.shard_count < 1 ||
-            batch_options.shard_index < 1 || batch_options.shard_index > batch_options.shard_count) {
-          throw CLI::ValidationError("--shard", fmt::format("'{}' is not k/N with 1 <= k <= N", shard));
+            batch_options.shard_index < 1 ||
+            batch_options.shard_index > batch_options.shard_count) {
+          throw CLI::ValidationError("--shard",
+                                     fmt::format("'{}' is not k/N with 1 <= k <= N", shard));
         }
       }
       return hpsim::cli::run_batch(batch_options);

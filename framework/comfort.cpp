@@ -28,8 +28,8 @@ std::vector<AnalogBiquad> factors(Weighting weighting) {
       {0.0, 1.0 / w(f3), 1.0, 1.0 / (w(f4) * w(f4)), 1.0 / (q4 * w(f4)), 1.0, f4},
   };
   if (vertical) {
-    result.push_back({1.0, w(2.37) / 0.91, w(2.37) * w(2.37), 1.0, w(3.35) / 0.91,
-                      w(3.35) * w(3.35), 3.0});
+    result.push_back(
+        {1.0, w(2.37) / 0.91, w(2.37) * w(2.37), 1.0, w(3.35) / 0.91, w(3.35) * w(3.35), 3.0});
   }
   return result;
 }
@@ -55,7 +55,8 @@ double weighting_gain(Weighting weighting, double frequency) {
   return std::abs(gain);
 }
 
-std::vector<double> apply_weighting(Weighting weighting, const std::vector<double>& signal, double dt) {
+std::vector<double> apply_weighting(Weighting weighting, const std::vector<double>& signal,
+                                    double dt) {
   std::vector<double> output = signal;
   for (const AnalogBiquad& analog : factors(weighting)) {
     const DigitalBiquad d = discretize(analog, dt);

@@ -22,7 +22,8 @@ enum class Weighting { kWk, kWd };
 // The analog weighting's gain |W(j 2 pi f)|.
 double weighting_gain(Weighting weighting, double frequency);
 // The weighted signal, for samples `dt` apart.
-std::vector<double> apply_weighting(Weighting weighting, const std::vector<double>& signal, double dt);
+std::vector<double> apply_weighting(Weighting weighting, const std::vector<double>& signal,
+                                    double dt);
 
 // Vibration dose value (integral a^4 dt)^(1/4) of samples `dt` apart.
 double vibration_dose_value(const std::vector<double>& signal, double dt);

@@ -133,12 +133,12 @@ double Builder::real(const std::string& name, const std::string& unit,
 }
 
 double Builder::fluid_real(const std::string& name, const std::string& fluid_key,
-                           const std::string& unit, Bounds bounds,
-                           const std::string& description) {
+                           const std::string& unit, Bounds bounds, const std::string& description) {
   const std::optional<double> fluid_value = reader_.fluid().get(fluid_key);
   if (!fluid_value) throw std::logic_error("unknown fluid property " + fluid_key);
-  ParameterSpec spec{name,   ParameterKind::kReal, unit, description, false, "fluid." + fluid_key,
-                     bounds, {},                   fluid_key};
+  ParameterSpec spec{name,     ParameterKind::kReal, unit,   description,
+                     false,    "fluid." + fluid_key, bounds, {},
+                     fluid_key};
   ParameterValue fallback;
   fallback.real = *fluid_value;
   return read_or_default(std::move(spec), fallback).real;
@@ -156,10 +156,10 @@ long long Builder::integer(const std::string& name, std::optional<long long> def
   return read_or_default(std::move(spec), fallback).integer;
 }
 
-bool Builder::boolean(const std::string& name, bool default_value,
-                      const std::string& description) {
-  ParameterSpec spec{name, ParameterKind::kBoolean, "", description, false,
-                     default_value ? "true" : "false", {}, {}, {}};
+bool Builder::boolean(const std::string& name, bool default_value, const std::string& description) {
+  ParameterSpec spec{name,  ParameterKind::kBoolean,          "", description,
+                     false, default_value ? "true" : "false", {}, {},
+                     {}};
   ParameterValue fallback;
   fallback.boolean = default_value;
   return read_or_default(std::move(spec), fallback).boolean;
@@ -206,9 +206,10 @@ std::vector<double> Builder::real_list(const std::string& name, const std::strin
 void Builder::check_name_free(const std::string& name) {
   if (declaration_.find_port(name) >= 0 || declaration_.find_variable(name) >= 0 ||
       declaration_.find_observable(name) >= 0) {
-    throw std::logic_error(fmt::format("'{}' declared twice (ports, variables and observables "
-                                       "share one name space)",
-                                       name));
+    throw std::logic_error(
+        fmt::format("'{}' declared twice (ports, variables and observables "
+                    "share one name space)",
+                    name));
   }
 }
 
@@ -223,15 +224,15 @@ PortId Builder::port(const std::string& name, Domain domain, const std::string& 
 PortId Builder::signal_input(const std::string& name, const std::string& description,
                              bool optional) {
   check_name_free(name);
-  declaration_.ports.push_back(PortSpec{name, Domain::kSignal, PortDirection::kInput,
-                                        description, false, false, optional, {}, 0.0});
+  declaration_.ports.push_back(PortSpec{
+      name, Domain::kSignal, PortDirection::kInput, description, false, false, optional, {}, 0.0});
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
 }
 
 PortId Builder::signal_output(const std::string& name, const std::string& description) {
   check_name_free(name);
-  declaration_.ports.push_back(PortSpec{name, Domain::kSignal, PortDirection::kOutput,
-                                        description, false, false, false, {}, 0.0});
+  declaration_.ports.push_back(PortSpec{
+      name, Domain::kSignal, PortDirection::kOutput, description, false, false, false, {}, 0.0});
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
 }
 
@@ -340,11 +341,11 @@ std::vector<std::string> Registry::end_plugin(bool accept) {
     for (std::size_t i = 0; i < pending.size(); ++i) {
       const ComponentType& type = pending[i];
       if (!valid_type_name(type.name)) {
-        problems.push_back(fmt::format("type name '{}' is not of the form domain.snake_case",
-                                       type.name));
+        problems.push_back(
+            fmt::format("type name '{}' is not of the form domain.snake_case", type.name));
       } else if (const ComponentType* existing = find(type.name)) {
-        problems.push_back(fmt::format("type '{}' is already registered by {}", type.name,
-                                       existing->origin));
+        problems.push_back(
+            fmt::format("type '{}' is already registered by {}", type.name, existing->origin));
       }
       for (std::size_t j = 0; j < i; ++j) {
         if (pending[j].name == type.name) {
@@ -353,7 +354,8 @@ std::vector<std::string> Registry::end_plugin(bool accept) {
       }
     }
     if (problems.empty()) {
-      for (ComponentType& type : pending) types_.push_back(std::make_unique<ComponentType>(std::move(type)));
+      for (ComponentType& type : pending)
+        types_.push_back(std::make_unique<ComponentType>(std::move(type)));
     }
   }
   origin_ = "built-in";
@@ -375,8 +377,7 @@ std::vector<const ComponentType*> Registry::all() const {
   return sorted;
 }
 
-std::unique_ptr<Component> construct_component(const ComponentType& type,
-                                               ParameterReader& reader) {
+std::unique_ptr<Component> construct_component(const ComponentType& type, ParameterReader& reader) {
   Declaration declaration;
   Builder builder(reader, declaration);
   std::unique_ptr<Component> component = type.create(builder);

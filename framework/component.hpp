@@ -124,8 +124,8 @@ struct VariableSpec {
   std::string unit;
   std::string description;
   bool differential = true;
-  double start = 0.0;    // fixed start of a differential variable, guess of an algebraic one
-  double nominal = 1.0;  // typical magnitude: scales the absolute tolerance
+  double start = 0.0;         // fixed start of a differential variable, guess of an algebraic one
+  double nominal = 1.0;       // typical magnitude: scales the absolute tolerance
   bool free_at_rest = false;  // a deflection the static-equilibrium solve may change
   bool kinetic = false;       // a velocity whose equation is a force or torque balance
 };
@@ -173,14 +173,13 @@ class Builder {
       : reader_(reader), declaration_(declaration) {}
 
   // A real parameter in SI. `default_value` empty: required.
-  double real(const std::string& name, const std::string& unit,
-              std::optional<double> default_value, Bounds bounds,
-              const std::string& description);
+  double real(const std::string& name, const std::string& unit, std::optional<double> default_value,
+              Bounds bounds, const std::string& description);
   // A real parameter whose default is the netlist fluid's property `fluid_key`.
-  double fluid_real(const std::string& name, const std::string& fluid_key,
-                    const std::string& unit, Bounds bounds, const std::string& description);
-  long long integer(const std::string& name, std::optional<long long> default_value,
+  double fluid_real(const std::string& name, const std::string& fluid_key, const std::string& unit,
                     Bounds bounds, const std::string& description);
+  long long integer(const std::string& name, std::optional<long long> default_value, Bounds bounds,
+                    const std::string& description);
   bool boolean(const std::string& name, bool default_value, const std::string& description);
   // One of `choices`; returns the chosen text.
   std::string choice(const std::string& name, const std::vector<std::string>& choices,
@@ -204,10 +203,10 @@ class Builder {
   // Ports `a` and `b` are the same node: their nets are merged.
   void connect_internally(PortId a, PortId b);
 
-  VarId differential(const std::string& name, const std::string& unit, double start,
-                     double nominal, const std::string& description);
-  VarId algebraic(const std::string& name, const std::string& unit, double guess,
-                  double nominal, const std::string& description);
+  VarId differential(const std::string& name, const std::string& unit, double start, double nominal,
+                     const std::string& description);
+  VarId algebraic(const std::string& name, const std::string& unit, double guess, double nominal,
+                  const std::string& description);
   // Marks a deflection (a spring's extension, a tyre's compression) that the
   // static-equilibrium solve sets so the model starts at rest under its loads.
   void free_at_rest(VarId var) { declaration_.variables.at(var.index).free_at_rest = true; }
@@ -276,9 +275,7 @@ class Equations {
     residual_[layout_.port_row[port.index]] += through;
   }
 
-  bool connected(PortId port) const {
-    return port.index >= 0 && layout_.port_var[port.index] >= 0;
-  }
+  bool connected(PortId port) const { return port.index >= 0 && layout_.port_var[port.index] >= 0; }
   const S& signal(PortId port) const { return y_[layout_.port_var[port.index]]; }
   // Drives the signal at output `port`.
   void set_output(PortId port, const S& value) {
@@ -356,8 +353,7 @@ class Component {
   const Declaration& declaration() const { return declaration_; }
 
  private:
-  friend std::unique_ptr<Component> construct_component(const ComponentType&,
-                                                        ParameterReader&);
+  friend std::unique_ptr<Component> construct_component(const ComponentType&, ParameterReader&);
   Declaration declaration_;
 };
 

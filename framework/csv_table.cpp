@@ -74,8 +74,8 @@ CsvTable read_csv(const std::string& path) {
         if (fields[i] == "nan" || fields[i] == "-nan") {
           value = std::numeric_limits<double>::quiet_NaN();
         } else {
-          throw std::runtime_error(fmt::format("{}:{}: '{}' is not a number", path, line_number,
-                                               fields[i]));
+          throw std::runtime_error(
+              fmt::format("{}:{}: '{}' is not a number", path, line_number, fields[i]));
         }
       }
       table.columns[i].push_back(value);

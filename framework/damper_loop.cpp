@@ -18,8 +18,8 @@ DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
     throw std::invalid_argument("loop analysis needs equally long signals of 3 samples or more");
   }
   if (!(period > 0.0) || time.back() - time.front() < period * (1.0 - 1e-9)) {
-    throw std::invalid_argument(fmt::format(
-        "the run covers {:g} s, less than one period of {:g} s", time.back() - time.front(), period));
+    throw std::invalid_argument(fmt::format("the run covers {:g} s, less than one period of {:g} s",
+                                            time.back() - time.front(), period));
   }
   DamperLoopMetrics metrics;
   metrics.velocity = at_velocity;
@@ -35,8 +35,10 @@ DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
     metrics.max_velocity = std::max(metrics.max_velocity, std::fabs(velocity[i]));
     if (i == first) continue;
     const double dt = time[i] - time[i - 1];
-    metrics.energy_per_cycle += 0.5 * (force[i] * velocity[i] + force[i - 1] * velocity[i - 1]) * dt;
-    metrics.fd_loop_area += 0.5 * (force[i] + force[i - 1]) * (displacement[i] - displacement[i - 1]);
+    metrics.energy_per_cycle +=
+        0.5 * (force[i] * velocity[i] + force[i - 1] * velocity[i - 1]) * dt;
+    metrics.fd_loop_area +=
+        0.5 * (force[i] + force[i - 1]) * (displacement[i] - displacement[i - 1]);
     // Branch crossings of +v* and -v*, interpolated linearly.
     for (double target : {at_velocity, -at_velocity}) {
       const double before = velocity[i - 1] - target;

@@ -20,8 +20,8 @@ struct DamperLoopMetrics {
   std::optional<double> force_mode1, force_mode2, force_mode3, force_mode4;
   std::optional<double> rebound_hysteresis;      // |F4 - F3| at +v*
   std::optional<double> compression_hysteresis;  // |F1 - F2| at -v*
-  double energy_per_cycle = 0.0;  // integral F v dt
-  double fd_loop_area = 0.0;      // closed integral F dz
+  double energy_per_cycle = 0.0;                 // integral F v dt
+  double fd_loop_area = 0.0;                     // closed integral F dz
   double max_force = 0.0, min_force = 0.0, max_velocity = 0.0;
 };
 

@@ -102,7 +102,8 @@ std::string describe_markdown(const ComponentType& type) {
     text += fmt::format("| `{}` | {} | {} |\n", port.name, port_kind(port), port.description);
   }
   if (!d.parameters.empty()) {
-    text += "\n| parameter | unit / kind | default | bounds | description |\n|---|---|---|---|---|\n";
+    text +=
+        "\n| parameter | unit / kind | default | bounds | description |\n|---|---|---|---|---|\n";
     for (const auto& p : d.parameters) {
       text += fmt::format("| `{}` | {} | {} | {} | {} |\n", p.name, kind_name(p), default_of(p),
                           p.bounds.to_string(p.unit), p.description);

@@ -13,14 +13,14 @@ namespace hpsim {
 enum class Domain { kHydraulic, kTranslational, kRotational, kSignal };
 
 struct DomainInfo {
-  std::string_view name;           // as written in docs and errors
-  std::string_view across_name;    // "pressure"
-  std::string_view across_unit;    // SI unit symbol
-  std::string_view through_name;   // "flow"
+  std::string_view name;          // as written in docs and errors
+  std::string_view across_name;   // "pressure"
+  std::string_view across_unit;   // SI unit symbol
+  std::string_view through_name;  // "flow"
   std::string_view through_unit;
-  double across_nominal;           // typical magnitude: scales absolute tolerances
+  double across_nominal;  // typical magnitude: scales absolute tolerances
   double through_nominal;
-  double across_start;             // start value of a net no component gives one for
+  double across_start;  // start value of a net no component gives one for
 };
 
 const DomainInfo& domain_info(Domain domain);

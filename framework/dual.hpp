@@ -123,18 +123,18 @@ Dual<N> operator/(double a, const Dual<N>& b) {
   return chain(b, q, -q / b.value);
 }
 
-#define HPSIM_DUAL_COMPARISON(op)                                               \
-  template <int N>                                                              \
-  bool operator op(const Dual<N>& a, const Dual<N>& b) {                        \
-    return a.value op b.value;                                                  \
-  }                                                                             \
-  template <int N>                                                              \
-  bool operator op(const Dual<N>& a, double b) {                                \
-    return a.value op b;                                                        \
-  }                                                                             \
-  template <int N>                                                              \
-  bool operator op(double a, const Dual<N>& b) {                                \
-    return a op b.value;                                                        \
+#define HPSIM_DUAL_COMPARISON(op)                        \
+  template <int N>                                       \
+  bool operator op(const Dual<N>& a, const Dual<N>& b) { \
+    return a.value op b.value;                           \
+  }                                                      \
+  template <int N>                                       \
+  bool operator op(const Dual<N>& a, double b) {         \
+    return a.value op b;                                 \
+  }                                                      \
+  template <int N>                                       \
+  bool operator op(double a, const Dual<N>& b) {         \
+    return a op b.value;                                 \
   }
 HPSIM_DUAL_COMPARISON(<)
 HPSIM_DUAL_COMPARISON(<=)

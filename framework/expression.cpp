@@ -61,7 +61,8 @@ Token number_token(std::string_view text, std::size_t start, std::size_t& i) {
   }
   const std::string_view literal = text.substr(start, i - start);
   double value = 0.0;
-  const auto [stop, error] = std::from_chars(literal.data(), literal.data() + literal.size(), value);
+  const auto [stop, error] =
+      std::from_chars(literal.data(), literal.data() + literal.size(), value);
   if (error == std::errc::result_out_of_range) {
     fail("number out of range '" + std::string(literal) + "'", start);
   }
@@ -111,9 +112,12 @@ struct DimensionlessFunction {
   double (*kernel)(double);
 };
 constexpr DimensionlessFunction kDimensionlessFunctions[] = {
-    {"exp", [](double x) { return std::exp(x); }},   {"log", [](double x) { return std::log(x); }},
-    {"sin", [](double x) { return std::sin(x); }},   {"cos", [](double x) { return std::cos(x); }},
-    {"tan", [](double x) { return std::tan(x); }},   {"atan", [](double x) { return std::atan(x); }},
+    {"exp", [](double x) { return std::exp(x); }},
+    {"log", [](double x) { return std::log(x); }},
+    {"sin", [](double x) { return std::sin(x); }},
+    {"cos", [](double x) { return std::cos(x); }},
+    {"tan", [](double x) { return std::tan(x); }},
+    {"atan", [](double x) { return std::atan(x); }},
     {"tanh", [](double x) { return std::tanh(x); }},
 };
 
@@ -151,17 +155,16 @@ Quantity raise(const Quantity& base, const Quantity& exponent, std::size_t colum
   if (exponent.value != std::round(exponent.value) ||
       std::abs(exponent.value) > Dimension::kMaxExponent) {
     fail("exponent of a quantity with dimension " + base.dimension.to_string() +
-             " must be an integer, not " + format_number(exponent.value), column);
+             " must be an integer, not " + format_number(exponent.value),
+         column);
   }
   const int power = static_cast<int>(exponent.value);
-  return finite({std::pow(base.value, power), dimension_at(column, [&] {
-                   return base.dimension.pow(power);
-                 })},
+  return finite({std::pow(base.value, power),
+                 dimension_at(column, [&] { return base.dimension.pow(power); })},
                 column);
 }
 
-Quantity apply(const std::string& function, const std::vector<Quantity>& args,
-               std::size_t column) {
+Quantity apply(const std::string& function, const std::vector<Quantity>& args, std::size_t column) {
   const std::size_t arity = is_binary_function(function) ? 2 : 1;
   if (args.size() != arity) {
     fail("function '" + function + "' takes " + std::to_string(arity) +
@@ -172,8 +175,9 @@ Quantity apply(const std::string& function, const std::vector<Quantity>& args,
   if (function == "pow") return raise(x, args[1], column);
   if (function == "min" || function == "max") {
     if (x.dimension != args[1].dimension) {
-      fail("arguments of '" + function + "' have different dimensions " +
-               x.dimension.to_string() + " and " + args[1].dimension.to_string(), column);
+      fail("arguments of '" + function + "' have different dimensions " + x.dimension.to_string() +
+               " and " + args[1].dimension.to_string(),
+           column);
     }
     const bool first = function == "min" ? x.value <= args[1].value : x.value >= args[1].value;
     return first ? x : args[1];
@@ -191,7 +195,8 @@ Quantity apply(const std::string& function, const std::vector<Quantity>& args,
   }
   if (!x.dimension.dimensionless()) {
     fail("function '" + function + "' needs a dimensionless argument, not " +
-             x.dimension.to_string(), column);
+             x.dimension.to_string(),
+         column);
   }
   for (const auto& [name, kernel] : kDimensionlessFunctions) {
     if (name == function) return {kernel(x.value), {}};
@@ -235,10 +240,12 @@ class Parser {
       const Quantity right = term();
       if (right.dimension != result.dimension) {
         fail(std::string(add ? "cannot add " : "cannot subtract ") + right.dimension.to_string() +
-                 (add ? " to " : " from ") + result.dimension.to_string(), op.column);
+                 (add ? " to " : " from ") + result.dimension.to_string(),
+             op.column);
       }
-      result = finite({add ? result.value + right.value : result.value - right.value,
-                       result.dimension}, op.column);
+      result =
+          finite({add ? result.value + right.value : result.value - right.value, result.dimension},
+                 op.column);
     }
     return result;
   }
@@ -253,8 +260,9 @@ class Parser {
       const Dimension dimension = dimension_at(op.column, [&] {
         return multiply ? result.dimension * right.dimension : result.dimension / right.dimension;
       });
-      result = finite({multiply ? result.value * right.value : result.value / right.value,
-                       dimension}, op.column);
+      result =
+          finite({multiply ? result.value * right.value : result.value / right.value, dimension},
+                 op.column);
     }
     return result;
   }
@@ -311,7 +319,8 @@ class Parser {
     const std::optional<Quantity> unit = find_unit_symbol(token.text);
     if (!unit) {
       fail(is_function(token.text) ? "function '" + token.shown() + "' needs '('"
-                                   : "unknown unit '" + token.shown() + "'", token.column);
+                                   : "unknown unit '" + token.shown() + "'",
+           token.column);
     }
     plain_number_ = false;
     return *unit;
@@ -345,7 +354,8 @@ class Parser {
       if (peek().is('^')) unit = raise_by_exponent(unit);
       return finite({inner.value * unit.value, inner.dimension * unit.dimension}, next.column);
     }
-    if (token.kind == TokenKind::kEnd) fail("expression ends where a value was expected", token.column);
+    if (token.kind == TokenKind::kEnd)
+      fail("expression ends where a value was expected", token.column);
     fail("expected a value, not '" + token.shown() + "'", token.column);
   }
 
@@ -360,7 +370,8 @@ class Parser {
     const std::string function = name.shown();
     if (!is_function(function)) {
       fail(is_constant(function) ? "'" + function + "' is not a function"
-                                 : "unknown function '" + function + "'", name.column);
+                                 : "unknown function '" + function + "'",
+           name.column);
     }
     const std::size_t open_column = advance().column;
     std::vector<Quantity> args{expression()};

@@ -28,13 +28,14 @@ void MetricsRecorder::record(double t, std::span<const double> values) {
 
 std::string format_metrics(const std::vector<Output>& outputs,
                            const std::vector<OutputStatistics>& statistics) {
-  std::string text = "| output | unit | RMS | mean | min | max | peak-to-peak |\n"
-                     "|---|---|---:|---:|---:|---:|---:|\n";
+  std::string text =
+      "| output | unit | RMS | mean | min | max | peak-to-peak |\n"
+      "|---|---|---:|---:|---:|---:|---:|\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const OutputStatistics& s = statistics[i];
-    text += fmt::format("| {} | {} | {:.6g} | {:.6g} | {:.6g} | {:.6g} | {:.6g} |\n",
-                        outputs[i].name, outputs[i].unit, s.rms(), s.mean(), s.minimum,
-                        s.maximum, s.peak_to_peak());
+    text +=
+        fmt::format("| {} | {} | {:.6g} | {:.6g} | {:.6g} | {:.6g} | {:.6g} |\n", outputs[i].name,
+                    outputs[i].unit, s.rms(), s.mean(), s.minimum, s.maximum, s.peak_to_peak());
   }
   return text;
 }

@@ -14,8 +14,8 @@ namespace hpsim {
 
 struct SourceLocation {
   std::string file;
-  int line = 0;    // 1-based; 0: unknown
-  int column = 0;  // 1-based
+  int line = 0;                   // 1-based; 0: unknown
+  int column = 0;                 // 1-based
   std::string to_string() const;  // "file:line:column"
 };
 
@@ -65,10 +65,10 @@ struct SimulationSettings {
   double t_end = 1.0;
   double output_interval = 0.0;  // 0: (t_end - t_start) / 500
   double rtol = 1e-6;
-  double atol = 1e-6;  // relative to each variable's nominal magnitude
-  double max_step = 0.0;      // 0: no limit
-  double initial_step = 0.0;  // 0: chosen by IDA
-  long long max_steps = 100000;  // per output interval
+  double atol = 1e-6;                  // relative to each variable's nominal magnitude
+  double max_step = 0.0;               // 0: no limit
+  double initial_step = 0.0;           // 0: chosen by IDA
+  long long max_steps = 100000;        // per output interval
   std::string linear_solver = "auto";  // auto | klu | dense
   bool start_at_equilibrium = false;   // start: equilibrium -> static solve before t_start
   bool start_settled = false;          // start: settle -> damped pseudo-transient first

@@ -47,8 +47,8 @@ std::string Model::port_name(const PortRef& ref) const {
 namespace {
 
 const std::set<std::string> kTopLevelKeys = {
-    "model",  "description", "plugins",     "include_parameters", "parameters",
-    "fluid",  "components",  "connections", "outputs",            "simulation"};
+    "model",      "description", "plugins", "include_parameters", "parameters", "fluid",
+    "components", "connections", "outputs", "simulation"};
 
 SourceLocation location_of(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -183,8 +183,11 @@ class ModelParameters {
 class Loader {
  public:
   Loader(std::string file, const std::string& text, LoadContext& context, std::string prefix)
-      : file_(std::move(file)), options_(context.options), context_(context),
-        prefix_(std::move(prefix)), parameters_(*this) {
+      : file_(std::move(file)),
+        options_(context.options),
+        context_(context),
+        prefix_(std::move(prefix)),
+        parameters_(*this) {
     std::istringstream lines(text);
     for (std::string line; std::getline(lines, line);) lines_.push_back(line);
     scope_.file = file_;
@@ -255,9 +258,8 @@ std::optional<Quantity> ModelParameters::get(std::string_view name) {
     std::string chain;
     auto start = std::find(evaluating_.begin(), evaluating_.end(), found->first);
     for (auto it = start; it != evaluating_.end(); ++it) chain += "$" + *it + " -> ";
-    throw ModelError(entry.source.where,
-                     fmt::format("parameter '{}' depends on itself: {}${}", found->first, chain,
-                                 found->first));
+    throw ModelError(entry.source.where, fmt::format("parameter '{}' depends on itself: {}${}",
+                                                     found->first, chain, found->first));
   }
   entry.evaluating = true;
   evaluating_.push_back(found->first);
@@ -337,14 +339,17 @@ class NetlistParameterReader final : public ParameterReader {
  public:
   NetlistParameterReader(Loader& loader, const Model& model, std::string component,
                          std::string type, const YAML::Node& entry)
-      : loader_(loader), model_(model), component_(std::move(component)),
-        type_(std::move(type)), entry_(entry) {}
+      : loader_(loader),
+        model_(model),
+        component_(std::move(component)),
+        type_(std::move(type)),
+        entry_(entry) {}
 
   std::optional<ParameterValue> read(const ParameterSpec& spec) override {
     std::optional<ValueSource> source = find(spec.name);
     if (!source) return std::nullopt;
-    const std::string context = fmt::format("component '{}' ({}): parameter '{}'", component_,
-                                            type_, spec.name);
+    const std::string context =
+        fmt::format("component '{}' ({}): parameter '{}'", component_, type_, spec.name);
     ParameterValue value;
     switch (spec.kind) {
       case ParameterKind::kReal:
@@ -354,8 +359,8 @@ class NetlistParameterReader final : public ParameterReader {
         const Quantity q = loader_.evaluate(*source, context);
         if (!q.dimension.dimensionless() || q.value != std::floor(q.value) ||
             std::fabs(q.value) > 9.0e15) {
-          value_error(*source, fmt::format("{}: expected an integer, got '{}'", context,
-                                           source->text));
+          value_error(*source,
+                      fmt::format("{}: expected an integer, got '{}'", context, source->text));
         }
         value.integer = static_cast<long long>(q.value);
         break;
@@ -366,8 +371,8 @@ class NetlistParameterReader final : public ParameterReader {
         } else if (source->text == "false" || source->text == "no" || source->text == "off") {
           value.boolean = false;
         } else {
-          value_error(*source, fmt::format("{}: expected true or false, got '{}'", context,
-                                           source->text));
+          value_error(*source,
+                      fmt::format("{}: expected true or false, got '{}'", context, source->text));
         }
         break;
       case ParameterKind::kChoice:
@@ -460,9 +465,9 @@ class NetlistParameterReader final : public ParameterReader {
     for (const YAML::Node& element : list) {
       // Elements of a --set list have no location of their own: report the --set.
       ValueSource element_source =
-          source.from_override ? ValueSource{element.IsScalar() ? element.Scalar() : "",
-                                             source.where, element, true}
-                               : loader_.value_source(element);
+          source.from_override
+              ? ValueSource{element.IsScalar() ? element.Scalar() : "", source.where, element, true}
+              : loader_.value_source(element);
       if (!element.IsScalar()) {
         throw ModelError(element_source.where,
                          fmt::format("{}: list elements must be values", context));
@@ -493,7 +498,8 @@ void Loader::check_map_keys(const YAML::Node& map, const std::string& what) {
 }
 
 void Loader::load(const YAML::Node& root) {
-  if (!root.IsMap()) fail(root, "a netlist must be a YAML map with 'components:' and 'connections:'");
+  if (!root.IsMap())
+    fail(root, "a netlist must be a YAML map with 'components:' and 'connections:'");
   check_map_keys(root, "netlist");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
@@ -529,9 +535,10 @@ void Loader::load_subsystem(const YAML::Node& root,
                             const std::vector<InstanceValue>& instance_values,
                             const SourceLocation& instance) {
   static const std::set<std::string> kSubsystemKeys = {
-      "subsystem", "description", "plugins",     "include_parameters", "parameters",
-      "ports",     "components",  "connections", "outputs"};
-  if (!root.IsMap()) fail(root, "a subsystem file must be a YAML map with 'ports:' and 'components:'");
+      "subsystem",  "description", "plugins", "include_parameters", "parameters", "ports",
+      "components", "connections", "outputs"};
+  if (!root.IsMap())
+    fail(root, "a subsystem file must be a YAML map with 'ports:' and 'components:'");
   check_map_keys(root, "subsystem");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
@@ -572,7 +579,8 @@ void Loader::load_subsystem(const YAML::Node& root,
   load_connections(root["connections"], context_.model);
   load_ports(root["ports"]);
   if (const YAML::Node outputs = root["outputs"]) {
-    if (!outputs.IsMap()) fail(outputs, "a subsystem's 'outputs:' must be a map {name: component.item}");
+    if (!outputs.IsMap())
+      fail(outputs, "a subsystem's 'outputs:' must be a map {name: component.item}");
     check_map_keys(outputs, "outputs");
     for (auto it = outputs.begin(); it != outputs.end(); ++it) {
       const std::string name = it->first.Scalar();
@@ -583,7 +591,8 @@ void Loader::load_subsystem(const YAML::Node& root,
 
 void Loader::load_ports(const YAML::Node& node) {
   if (!node) return;
-  if (!node.IsMap()) fail(node, "'ports:' must be a map of name: component.port (or a list of them)");
+  if (!node.IsMap())
+    fail(node, "'ports:' must be a map of name: component.port (or a list of them)");
   check_map_keys(node, "ports");
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string name = it->first.Scalar();
@@ -629,8 +638,7 @@ void Loader::include_parameters(const YAML::Node& node) {
   }
   for (const YAML::Node& entry : entries) {
     if (!entry.IsScalar()) fail(entry, "'include_parameters:' entries must be file names");
-    const std::filesystem::path path =
-        std::filesystem::path(file_).parent_path() / entry.Scalar();
+    const std::filesystem::path path = std::filesystem::path(file_).parent_path() / entry.Scalar();
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(entry, fmt::format("cannot open the parameter file '{}'", path.string()));
     std::ostringstream text;
@@ -672,8 +680,10 @@ void Loader::load_parameters(const YAML::Node& node) {
     check_map_keys(node, "parameters");
     for (auto it = node.begin(); it != node.end(); ++it) {
       const std::string name = it->first.Scalar();
-      if (!is_identifier(name)) fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
-      if (!it->second.IsScalar()) fail(it->second, fmt::format("parameter '{}' must be a value", name));
+      if (!is_identifier(name))
+        fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
+      if (!it->second.IsScalar())
+        fail(it->second, fmt::format("parameter '{}' must be a value", name));
       parameters_.add(name, value_source(it->second));
     }
   }
@@ -744,7 +754,8 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
       fail(it->first, fmt::format("'{}' is not a valid component name (letters, digits, _)", name));
     }
     const YAML::Node entry = it->second;
-    if (!entry.IsMap()) fail(entry, fmt::format("component '{}' must be a map with a 'type:'", name));
+    if (!entry.IsMap())
+      fail(entry, fmt::format("component '{}' must be a map with a 'type:'", name));
     check_map_keys(entry, fmt::format("component '{}'", name));
     if (entry["subsystem"]) {
       instantiate_subsystem(name, it->first, entry);
@@ -809,7 +820,8 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
                                    const YAML::Node& entry) {
   const YAML::Node file_node = entry["subsystem"];
   if (!file_node.IsScalar()) fail(file_node, "'subsystem:' must name a netlist file");
-  if (entry["type"]) fail(entry["type"], fmt::format("'{}' has both 'type:' and 'subsystem:'", name));
+  if (entry["type"])
+    fail(entry["type"], fmt::format("'{}' has both 'type:' and 'subsystem:'", name));
   // `$name` in the path stands for a word parameter: "../dampers/$damper.yaml".
   std::string relative = file_node.Scalar();
   static const std::regex reference(R"(\$([A-Za-z_][A-Za-z0-9_]*))");
@@ -817,19 +829,20 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   while (std::regex_search(relative, match, reference)) {
     const std::optional<std::string> word = parameters_.word(match[1].str());
     if (!word) {
-      fail(file_node, fmt::format("subsystem '{}': '${}' in the file name is not a parameter holding "
-                                  "a word",
-                                  name, match[1].str()));
+      fail(file_node,
+           fmt::format("subsystem '{}': '${}' in the file name is not a parameter holding "
+                       "a word",
+                       name, match[1].str()));
     }
-    relative.replace(static_cast<std::size_t>(match.position(0)), static_cast<std::size_t>(match.length(0)),
-                     *word);
+    relative.replace(static_cast<std::size_t>(match.position(0)),
+                     static_cast<std::size_t>(match.length(0)), *word);
   }
   const std::filesystem::path path = std::filesystem::path(file_).parent_path() / relative;
   const std::string child_file = path.lexically_normal().string();
   if (std::find(context_.file_stack.begin(), context_.file_stack.end(), child_file) !=
       context_.file_stack.end()) {
-    fail(file_node, fmt::format("subsystem '{}' includes itself: {} is already being loaded",
-                                name, child_file));
+    fail(file_node, fmt::format("subsystem '{}' includes itself: {} is already being loaded", name,
+                                child_file));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(file_node, fmt::format("cannot open the subsystem file '{}'", child_file));
@@ -848,11 +861,12 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   auto instance_value = [&](const std::string& parameter, const ValueSource& source) {
     std::optional<std::string> word;
     if (is_word(source.text)) word = source.text;
-    if (source.text.size() > 1 && source.text[0] == '$') word = parameters_.word(source.text.substr(1));
+    if (source.text.size() > 1 && source.text[0] == '$')
+      word = parameters_.word(source.text.substr(1));
     if (word) return InstanceValue{parameter, std::nullopt, *word, source.where};
-    return InstanceValue{parameter,
-                         evaluate(source, fmt::format("subsystem '{}': parameter '{}'", name, parameter)),
-                         "", source.where};
+    return InstanceValue{
+        parameter, evaluate(source, fmt::format("subsystem '{}': parameter '{}'", name, parameter)),
+        "", source.where};
   };
   for (auto it = entry.begin(); it != entry.end(); ++it) {
     const std::string parameter = it->first.Scalar();
@@ -872,9 +886,9 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   try {
     child.load_subsystem(root, values, where(key));
   } catch (const ModelError& error) {
-    throw ModelError(error.where(), fmt::format("{}\n  in subsystem '{}' ({}) instantiated at {}",
-                                                error.message(), qualified, child_file,
-                                                where(key).to_string()));
+    throw ModelError(error.where(),
+                     fmt::format("{}\n  in subsystem '{}' ({}) instantiated at {}", error.message(),
+                                 qualified, child_file, where(key).to_string()));
   } catch (const YAML::Exception& error) {
     throw ModelError(SourceLocation{child_file, error.mark.line + 1, error.mark.column + 1},
                      fmt::format("unexpected YAML structure: {}\n  in subsystem '{}' instantiated "
@@ -893,17 +907,18 @@ void Loader::check_overrides_consumed(const Model& model) {
     const std::string parameter = key.substr(dot + 1);
     const int index = model.find_component(component);
     if (index < 0) {
-      throw ModelError(source.where, fmt::format("the model has no component '{}' (nor a subsystem of that name)",
-                                                 component));
+      throw ModelError(
+          source.where,
+          fmt::format("the model has no component '{}' (nor a subsystem of that name)", component));
     }
     std::vector<std::string> known;
     for (const auto& spec : model.components[index].component->declaration().parameters) {
       known.push_back(spec.name);
     }
-    throw ModelError(source.where,
-                     fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})",
-                                 component, model.components[index].type->name, parameter,
-                                 join(known)));
+    throw ModelError(
+        source.where,
+        fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})", component,
+                    model.components[index].type->name, parameter, join(known)));
   }
 }
 
@@ -962,51 +977,53 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
     const PortSpec* driver = nullptr;
     std::string driver_name;
     for (const YAML::Node& port_node : net_node) {
-     bool direct = true;
-     for (const PortRef& ref : resolve_ports(port_node, model, direct)) {
-      const std::string name = model.port_name(ref);
-      // A subsystem's port may already be in one of its own nets: the nets merge (see
-      // merge_nets_across_files). Only a port this file names twice is an error.
-      if (direct) {
-        auto [previous, inserted] = used.emplace(std::make_pair(ref.component, ref.port),
-                                                 std::make_pair(where(port_node), model.nets.size()));
-        if (!inserted && previous->second.second == model.nets.size()) {
-          fail(port_node, fmt::format("port '{}' is listed twice in one net (also at {})", name,
-                                      previous->second.first.to_string()));
+      bool direct = true;
+      for (const PortRef& ref : resolve_ports(port_node, model, direct)) {
+        const std::string name = model.port_name(ref);
+        // A subsystem's port may already be in one of its own nets: the nets merge (see
+        // merge_nets_across_files). Only a port this file names twice is an error.
+        if (direct) {
+          auto [previous, inserted] =
+              used.emplace(std::make_pair(ref.component, ref.port),
+                           std::make_pair(where(port_node), model.nets.size()));
+          if (!inserted && previous->second.second == model.nets.size()) {
+            fail(port_node, fmt::format("port '{}' is listed twice in one net (also at {})", name,
+                                        previous->second.first.to_string()));
+          }
+          if (!inserted) {
+            fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
+                                        "connections in one net",
+                                        name, previous->second.first.to_string()));
+          }
         }
-        if (!inserted) {
-          fail(port_node, fmt::format("port '{}' is used in two nets (also at {}); list all its "
-                                      "connections in one net",
-                                      name, previous->second.first.to_string()));
+        const PortSpec& spec =
+            model.components[ref.component].component->declaration().ports[ref.port];
+        if (first == nullptr) {
+          first = &spec;
+          first_name = name;
+        } else if (first->domain != spec.domain) {
+          fail(port_node, fmt::format("domain mismatch: '{}' is {} but '{}' is {}", name,
+                                      domain_info(spec.domain).name, first_name,
+                                      domain_info(first->domain).name));
         }
-      }
-      const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
-      if (first == nullptr) {
-        first = &spec;
-        first_name = name;
-      } else if (first->domain != spec.domain) {
-        fail(port_node, fmt::format("domain mismatch: '{}' is {} but '{}' is {}", name,
-                                    domain_info(spec.domain).name, first_name,
-                                    domain_info(first->domain).name));
-      }
-      if (spec.imposes_across) {
-        if (imposer != nullptr) {
-          fail(port_node, fmt::format("two components impose the {} of one net: '{}' and '{}'",
-                                      domain_info(spec.domain).across_name, imposer_name, name));
+        if (spec.imposes_across) {
+          if (imposer != nullptr) {
+            fail(port_node, fmt::format("two components impose the {} of one net: '{}' and '{}'",
+                                        domain_info(spec.domain).across_name, imposer_name, name));
+          }
+          imposer = &spec;
+          imposer_name = name;
         }
-        imposer = &spec;
-        imposer_name = name;
-      }
-      if (spec.direction == PortDirection::kOutput) {
-        if (driver != nullptr) {
-          fail(port_node, fmt::format("signal net has two drivers: '{}' and '{}'", driver_name,
-                                      name));
+        if (spec.direction == PortDirection::kOutput) {
+          if (driver != nullptr) {
+            fail(port_node,
+                 fmt::format("signal net has two drivers: '{}' and '{}'", driver_name, name));
+          }
+          driver = &spec;
+          driver_name = name;
         }
-        driver = &spec;
-        driver_name = name;
+        net.ports.push_back(ref);
       }
-      net.ports.push_back(ref);
-     }
     }
     if (first->domain == Domain::kSignal && driver == nullptr) {
       fail(net_node, fmt::format("signal net of '{}' has no driver (no output port)", first_name));
@@ -1020,7 +1037,9 @@ void Loader::merge_nets_across_files(Model& model) {
   // one net: union-find over the nets, by port.
   std::vector<int> parent(model.nets.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> root = [&](int n) { return parent[n] == n ? n : parent[n] = root(parent[n]); };
+  std::function<int(int)> root = [&](int n) {
+    return parent[n] == n ? n : parent[n] = root(parent[n]);
+  };
   std::map<std::pair<int, int>, int> net_of_port;
   for (std::size_t n = 0; n < model.nets.size(); ++n) {
     for (const PortRef& ref : model.nets[n].ports) {
@@ -1036,8 +1055,9 @@ void Loader::merge_nets_across_files(Model& model) {
     if (inserted) order.push_back(r);
     for (const PortRef& ref : model.nets[n].ports) {
       if (std::find_if(target->second.ports.begin(), target->second.ports.end(),
-                       [&](const PortRef& p) { return p.component == ref.component && p.port == ref.port; }) ==
-          target->second.ports.end()) {
+                       [&](const PortRef& p) {
+                         return p.component == ref.component && p.port == ref.port;
+                       }) == target->second.ports.end()) {
         target->second.ports.push_back(ref);
       }
     }
@@ -1050,21 +1070,26 @@ void Loader::merge_nets_across_files(Model& model) {
     int imposers = 0, drivers = 0;
     std::string names;
     for (const PortRef& ref : net.ports) {
-      const PortSpec& spec = model.components[ref.component].component->declaration().ports[ref.port];
-      const PortSpec& first =
-          model.components[net.ports[0].component].component->declaration().ports[net.ports[0].port];
+      const PortSpec& spec =
+          model.components[ref.component].component->declaration().ports[ref.port];
+      const PortSpec& first = model.components[net.ports[0].component]
+                                  .component->declaration()
+                                  .ports[net.ports[0].port];
       names += (names.empty() ? "" : ", ") + model.port_name(ref);
       if (spec.domain != first.domain) {
-        throw ModelError(net.location, fmt::format("domain mismatch in the net of '{}' and '{}'",
-                                                   model.port_name(net.ports[0]), model.port_name(ref)));
+        throw ModelError(net.location,
+                         fmt::format("domain mismatch in the net of '{}' and '{}'",
+                                     model.port_name(net.ports[0]), model.port_name(ref)));
       }
       imposers += spec.imposes_across ? 1 : 0;
       drivers += spec.direction == PortDirection::kOutput ? 1 : 0;
     }
     if (imposers > 1) {
-      throw ModelError(net.location, fmt::format("two components impose the value of one net: {}", names));
+      throw ModelError(net.location,
+                       fmt::format("two components impose the value of one net: {}", names));
     }
-    if (drivers > 1) throw ModelError(net.location, fmt::format("signal net has two drivers: {}", names));
+    if (drivers > 1)
+      throw ModelError(net.location, fmt::format("signal net has two drivers: {}", names));
     nets.push_back(std::move(net));
   }
   model.nets = std::move(nets);
@@ -1106,7 +1131,8 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
   }
   if (node.IsMap()) {
     check_map_keys(node, "outputs");
-    for (auto it = node.begin(); it != node.end(); ++it) requests.emplace_back(it->first.Scalar(), it->second);
+    for (auto it = node.begin(); it != node.end(); ++it)
+      requests.emplace_back(it->first.Scalar(), it->second);
   } else if (node.IsSequence()) {
     for (const YAML::Node& element : node) {
       if (!element.IsScalar()) fail(element, "an output must be 'component.name'");
@@ -1125,14 +1151,16 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
 // "component.item" in this file, "instance.output" of a subsystem (its named output), or a
 // path into it ("front_left.damper.p_rebound").
 Output Loader::resolve_output(const std::string& name, const YAML::Node& target) const {
-  if (!target.IsScalar()) fail(target, fmt::format("output '{}' must name 'component.observable'", name));
+  if (!target.IsScalar())
+    fail(target, fmt::format("output '{}' must name 'component.observable'", name));
   const std::string text = target.Scalar();
   const Scope* scope = &scope_;
   std::string rest = text;
   while (true) {
     const std::size_t dot = rest.find('.');
     if (dot == std::string::npos) {
-      fail(target, fmt::format("output '{}': '{}' is not of the form 'component.name'", name, text));
+      fail(target,
+           fmt::format("output '{}': '{}' is not of the form 'component.name'", name, text));
     }
     const std::string head = rest.substr(0, dot);
     const std::string tail = rest.substr(dot + 1);
@@ -1149,8 +1177,9 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target)
       if (found == inner.outputs.end()) {
         std::vector<std::string> available;
         for (const auto& [output_name, output] : inner.outputs) available.push_back(output_name);
-        fail(target, fmt::format("output '{}': subsystem '{}' ({}) has no output '{}' (outputs: {})",
-                                 name, head, inner.file, tail, join(available)));
+        fail(target,
+             fmt::format("output '{}': subsystem '{}' ({}) has no output '{}' (outputs: {})", name,
+                         head, inner.file, tail, join(available)));
       }
       Output output = found->second;
       output.name = name;
@@ -1174,8 +1203,8 @@ Output Loader::component_output(const std::string& name, int index, const std::s
     output.source = OutputSource::kAcross;
     output.index = p;
     const PortSpec& spec = declaration.ports[p];
-    output.unit = spec.domain == Domain::kSignal ? "1"
-                                                 : std::string(domain_info(spec.domain).across_unit);
+    output.unit =
+        spec.domain == Domain::kSignal ? "1" : std::string(domain_info(spec.domain).across_unit);
   } else if (int v = declaration.find_variable(item); v >= 0) {
     output.source = OutputSource::kVariable;
     output.index = v;
@@ -1187,8 +1216,8 @@ Output Loader::component_output(const std::string& name, int index, const std::s
     for (const auto& spec : declaration.variables) available.push_back(spec.name);
     fail(target, fmt::format("output '{}': component '{}' ({}) has no observable, port or "
                              "variable '{}' (available: {})",
-                             name, model.components[index].name,
-                             model.components[index].type->name, item, join(available)));
+                             name, model.components[index].name, model.components[index].type->name,
+                             item, join(available)));
   }
   return output;
 }
@@ -1203,10 +1232,9 @@ double Loader::real_setting(const YAML::Node& node, const std::string& key,
   const Quantity expected = parse_unit(unit);
   if (q.dimension != expected.dimension &&
       !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-    throw ModelError(source.where,
-                     fmt::format("{}: '{}' has dimension {} but {} was expected{}", context,
-                                 source.text, q.dimension.to_string(), unit,
-                                 parameters_.override_note(source.text)));
+    throw ModelError(source.where, fmt::format("{}: '{}' has dimension {} but {} was expected{}",
+                                               context, source.text, q.dimension.to_string(), unit,
+                                               parameters_.override_note(source.text)));
   }
   return q.value;
 }
@@ -1227,7 +1255,8 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         if (!(settings.output_interval > 0)) fail(it->second, "output_interval must be > 0");
       } else if (key == "rtol" || key == "atol") {
         const double tolerance = real_setting(node, key, "1");
-        if (!(tolerance > 0 && tolerance < 1)) fail(it->second, fmt::format("{} must be in (0, 1)", key));
+        if (!(tolerance > 0 && tolerance < 1))
+          fail(it->second, fmt::format("{} must be in (0, 1)", key));
         (key == "rtol" ? settings.rtol : settings.atol) = tolerance;
       } else if (key == "max_step") {
         settings.max_step = real_setting(node, key, "s");
@@ -1237,14 +1266,16 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         if (!(settings.initial_step > 0)) fail(it->second, "initial_step must be > 0");
       } else if (key == "max_steps") {
         const double steps = real_setting(node, key, "1");
-        if (!(steps >= 1 && steps == std::floor(steps))) fail(it->second, "max_steps must be a positive integer");
+        if (!(steps >= 1 && steps == std::floor(steps)))
+          fail(it->second, "max_steps must be a positive integer");
         settings.max_steps = static_cast<long long>(steps);
       } else if (key == "start") {
         const std::string start = it->second.Scalar();
         if (start != "given" && start != "equilibrium" && start != "settle") {
-          fail(it->second, "start must be 'given' (start values as declared), 'equilibrium' "
-                           "(solve the deflections for static equilibrium first) or 'settle' "
-                           "(a damped run at frozen time first)");
+          fail(it->second,
+               "start must be 'given' (start values as declared), 'equilibrium' "
+               "(solve the deflections for static equilibrium first) or 'settle' "
+               "(a damped run at frozen time first)");
         }
         settings.start_at_equilibrium = start == "equilibrium";
         settings.start_settled = start == "settle";
@@ -1283,7 +1314,8 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
                      fmt::format("simulation t_end ({:g} s) must be after t_start ({:g} s)",
                                  settings.t_end, settings.t_start));
   }
-  if (settings.output_interval == 0.0) settings.output_interval = (settings.t_end - settings.t_start) / 500.0;
+  if (settings.output_interval == 0.0)
+    settings.output_interval = (settings.t_end - settings.t_start) / 500.0;
 }
 
 }  // namespace

@@ -37,7 +37,8 @@ std::string CsvRecorder::units_path(const std::string& csv_path) {
 }
 
 CsvRecorder::CsvRecorder(const std::string& path, const std::vector<Output>& outputs)
-    : path_(path), temporary_(temporary_name(path)),
+    : path_(path),
+      temporary_(temporary_name(path)),
       units_temporary_(temporary_name(units_path(path))) {
   std::FILE* units = std::fopen(units_temporary_.c_str(), "w");
   if (units == nullptr) io_failure("cannot write", units_path(path));
@@ -74,7 +75,8 @@ void CsvRecorder::record(double t, std::span<const double> values) {
   fmt::format_to(std::back_inserter(line), "{:.12g}", t);
   for (double value : values) fmt::format_to(std::back_inserter(line), ",{:.12g}", value);
   line.push_back('\n');
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) io_failure("cannot write", path_);
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size())
+    io_failure("cannot write", path_);
   ++rows_;
 }
 

@@ -15,7 +15,7 @@ struct ComponentType {
   std::string name;         // domain.snake_case
   std::string description;  // the equations and notes shown by `describe`
   std::function<std::unique_ptr<Component>(Builder&)> create;
-  std::string origin;       // "built-in" or the plugin file that registered it
+  std::string origin;  // "built-in" or the plugin file that registered it
 };
 
 class Registry {
@@ -57,15 +57,16 @@ std::unique_ptr<Component> construct_component(const ComponentType& type, Parame
   HPSIM_REGISTER_COMPONENT_AS(Class, type_name, __COUNTER__)
 #define HPSIM_REGISTER_COMPONENT_AS(Class, type_name, counter) \
   HPSIM_REGISTER_COMPONENT_IMPL(Class, type_name, counter)
-#define HPSIM_REGISTER_COMPONENT_IMPL(Class, type_name, counter)                         \
-  namespace {                                                                            \
-  [[maybe_unused]] const bool hpsim_registered_##counter = [] {                          \
-    ::hpsim::Registry::instance().add({type_name, std::string(Class::kDescription),      \
-                                       [](::hpsim::Builder& builder) {                   \
-                                         return std::unique_ptr<::hpsim::Component>(     \
-                                             std::make_unique<Class>(builder));          \
-                                       },                                                \
-                                       {}});                                             \
-    return true;                                                                         \
-  }();                                                                                   \
+#define HPSIM_REGISTER_COMPONENT_IMPL(Class, type_name, counter)                     \
+  namespace {                                                                        \
+  [[maybe_unused]] const bool hpsim_registered_##counter = [] {                      \
+    ::hpsim::Registry::instance().add({type_name,                                    \
+                                       std::string(Class::kDescription),             \
+                                       [](::hpsim::Builder& builder) {               \
+                                         return std::unique_ptr<::hpsim::Component>( \
+                                             std::make_unique<Class>(builder));      \
+                                       },                                            \
+                                       {}});                                         \
+    return true;                                                                     \
+  }();                                                                               \
   }

@@ -22,11 +22,22 @@ namespace hpsim {
 
 namespace {
 
-const std::set<std::string> kStatistics = {
-    "rms",         "mean",        "min",         "max",         "peak_to_peak",
-    "wk_rms",      "wd_rms",      "wk_vdv",      "wd_vdv",      "loop_energy",
-    "loop_force_mode1", "loop_force_mode2", "loop_force_mode3", "loop_force_mode4",
-    "loop_hysteresis_rebound", "loop_hysteresis_compression"};
+const std::set<std::string> kStatistics = {"rms",
+                                           "mean",
+                                           "min",
+                                           "max",
+                                           "peak_to_peak",
+                                           "wk_rms",
+                                           "wd_rms",
+                                           "wk_vdv",
+                                           "wd_vdv",
+                                           "loop_energy",
+                                           "loop_force_mode1",
+                                           "loop_force_mode2",
+                                           "loop_force_mode3",
+                                           "loop_force_mode4",
+                                           "loop_hysteresis_rebound",
+                                           "loop_hysteresis_compression"};
 
 SourceLocation located(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -34,7 +45,8 @@ SourceLocation located(const std::string& file, const YAML::Node& node) {
                         : SourceLocation{file, mark.line + 1, mark.column + 1};
 }
 
-[[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& message) {
+[[noreturn]] void fail(const std::string& file, const YAML::Node& node,
+                       const std::string& message) {
   throw ModelError(located(file, node), message);
 }
 
@@ -54,14 +66,16 @@ Overrides read_overrides(const std::string& file, const YAML::Node& node) {
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const std::string& file,
-                                                                          const YAML::Node& node,
-                                                                          const std::string& what) {
+                                                                         const YAML::Node& node,
+                                                                         const std::string& what) {
   std::vector<std::pair<std::string, std::vector<std::string>>> lists;
   if (!node) return lists;
-  if (!node.IsMap()) fail(file, node, fmt::format("'{}:' must be a map of parameter: [values]", what));
+  if (!node.IsMap())
+    fail(file, node, fmt::format("'{}:' must be a map of parameter: [values]", what));
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (!it->second.IsSequence() || it->second.size() == 0) {
-      fail(file, it->second, fmt::format("'{}' values must be a non-empty list", it->first.Scalar()));
+      fail(file, it->second,
+           fmt::format("'{}' values must be a non-empty list", it->first.Scalar()));
     }
     std::vector<std::string> values;
     for (const YAML::Node& value : it->second) values.push_back(scalar(file, value, "a value"));
@@ -84,7 +98,8 @@ std::string slug(const std::string& text) {
 }
 
 double time_step(const std::vector<double>& times) {
-  return times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1) : 1.0;
+  return times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1)
+                          : 1.0;
 }
 
 int column_of(const Model& model, const std::string& name) {
@@ -93,7 +108,8 @@ int column_of(const Model& model, const std::string& name) {
   }
   std::string known;
   for (const Output& output : model.outputs) known += (known.empty() ? "" : ", ") + output.name;
-  throw std::runtime_error(fmt::format("the model records no output '{}' (outputs: {})", name, known));
+  throw std::runtime_error(
+      fmt::format("the model records no output '{}' (outputs: {})", name, known));
 }
 
 double compute(const MetricSpec& metric, const Model& model, const MemoryRecorder& recorder,
@@ -108,10 +124,10 @@ double compute(const MetricSpec& metric, const Model& model, const MemoryRecorde
   if (values.empty()) throw std::runtime_error("no samples after metrics_from");
   const std::string& stat = metric.statistic;
   if (stat.rfind("loop_", 0) == 0) {
-    const DamperLoopMetrics loop = analyze_damper_loop(
-        recorder.times, recorder.column(column_of(model, "displacement")),
-        recorder.column(column_of(model, "velocity")), recorder.column(column), metric.period,
-        metric.velocity);
+    const DamperLoopMetrics loop =
+        analyze_damper_loop(recorder.times, recorder.column(column_of(model, "displacement")),
+                            recorder.column(column_of(model, "velocity")), recorder.column(column),
+                            metric.period, metric.velocity);
     const std::map<std::string, std::optional<double>> loop_values = {
         {"loop_energy", loop.energy_per_cycle},
         {"loop_force_mode1", loop.force_mode1},
@@ -121,13 +137,14 @@ double compute(const MetricSpec& metric, const Model& model, const MemoryRecorde
         {"loop_hysteresis_rebound", loop.rebound_hysteresis},
         {"loop_hysteresis_compression", loop.compression_hysteresis}};
     const std::optional<double> value = loop_values.at(stat);
-    if (!value) throw std::runtime_error(fmt::format("{}: the loop does not reach that branch", stat));
+    if (!value)
+      throw std::runtime_error(fmt::format("{}: the loop does not reach that branch", stat));
     return *value;
   }
   const double dt = time_step(times);
   if (stat == "wk_rms" || stat == "wd_rms" || stat == "wk_vdv" || stat == "wd_vdv") {
-    const std::vector<double> weighted = apply_weighting(
-        stat[1] == 'k' ? Weighting::kWk : Weighting::kWd, values, dt);
+    const std::vector<double> weighted =
+        apply_weighting(stat[1] == 'k' ? Weighting::kWk : Weighting::kWd, values, dt);
     if (stat.ends_with("vdv")) return vibration_dose_value(weighted, dt);
     double sum = 0.0;
     for (double v : weighted) sum += v * v;
@@ -223,8 +240,9 @@ std::string Study::point_label(int point) const {
 
 std::string Study::model_path(const VariantSpec& variant) const {
   const std::filesystem::path path = variant.model;
-  return path.is_absolute() ? path.string()
-                            : (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
+  return path.is_absolute()
+             ? path.string()
+             : (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
 }
 
 Study load_study(const std::string& path) {
@@ -239,12 +257,13 @@ Study load_study(const std::string& path) {
   }
   if (!root.IsMap()) fail(path, root, "a study must be a YAML map with 'variants:' and 'metrics:'");
   static const std::set<std::string> kKeys = {"study", "description", "variants", "baseline",
-                                              "sweep", "repeats", "metrics", "settings"};
+                                              "sweep", "repeats",     "metrics",  "settings"};
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (kKeys.count(it->first.Scalar()) == 0) {
-      fail(path, it->first, fmt::format("unknown key '{}' (expected one of: study, description, "
-                                        "variants, baseline, sweep, repeats, metrics, settings)",
-                                        it->first.Scalar()));
+      fail(path, it->first,
+           fmt::format("unknown key '{}' (expected one of: study, description, "
+                       "variants, baseline, sweep, repeats, metrics, settings)",
+                       it->first.Scalar()));
     }
   }
   Study study;
@@ -264,7 +283,8 @@ Study load_study(const std::string& path) {
       fail(path, entry["name"], fmt::format("duplicate variant name '{}'", variant.name));
     }
     if (!std::filesystem::exists(study.model_path(variant))) {
-      fail(path, entry["model"], fmt::format("model file '{}' does not exist", study.model_path(variant)));
+      fail(path, entry["model"],
+           fmt::format("model file '{}' does not exist", study.model_path(variant)));
     }
     study.variants.push_back(std::move(variant));
   }
@@ -294,7 +314,8 @@ Study load_study(const std::string& path) {
     if (kStatistics.count(metric.statistic) == 0) {
       std::string known;
       for (const auto& s : kStatistics) known += (known.empty() ? "" : ", ") + s;
-      fail(path, entry["statistic"], fmt::format("unknown statistic '{}' (known: {})", metric.statistic, known));
+      fail(path, entry["statistic"],
+           fmt::format("unknown statistic '{}' (known: {})", metric.statistic, known));
     }
     metric.name = entry["name"] ? scalar(path, entry["name"], "'name'")
                                 : metric.output + "_" + metric.statistic;
@@ -312,7 +333,8 @@ Study load_study(const std::string& path) {
     }
     if (entry["better"]) {
       const std::string better = scalar(path, entry["better"], "'better'");
-      if (better != "lower" && better != "higher") fail(path, entry["better"], "'better' is lower or higher");
+      if (better != "lower" && better != "higher")
+        fail(path, entry["better"], "'better' is lower or higher");
       metric.lower_is_better = better == "lower";
     }
     study.metrics.push_back(metric);
@@ -326,7 +348,8 @@ Study load_study(const std::string& path) {
         } else if (key == "metrics_from") {
           study.metrics_from = parse_value_as(it->second.Scalar(), "s");
         } else {
-          fail(path, it->first, fmt::format("unknown setting '{}' (known: t_end, metrics_from)", key));
+          fail(path, it->first,
+               fmt::format("unknown setting '{}' (known: t_end, metrics_from)", key));
         }
       } catch (const UnitError& error) {
         fail(path, it->second, fmt::format("setting '{}': {}", key, error.what()));
@@ -417,7 +440,8 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
   // Mean over repeats, per (point, variant); NaN where a case is missing or failed.
   const int variants = static_cast<int>(study.variants.size());
   const std::size_t metrics = study.metrics.size();
-  std::vector<std::vector<double>> sums(study.points() * variants, std::vector<double>(metrics, 0.0));
+  std::vector<std::vector<double>> sums(study.points() * variants,
+                                        std::vector<double>(metrics, 0.0));
   std::vector<int> counts(sums.size(), 0);
   std::vector<std::string> units(metrics, "");
   std::vector<std::string> problems;
@@ -452,21 +476,26 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
     return sign * (base - here) / std::fabs(base) * 100.0;
   };
   auto shown = [](double v) { return std::isnan(v) ? std::string("n/a") : format_value(v); };
-  auto shown_percent = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("n/a"); };
+  auto shown_percent = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("n/a");
+  };
 
   std::string csv = "metric,unit";
   std::string markdown = fmt::format("# Study {}\n\n", study.name);
   if (!study.repeats.first.empty()) {
-    markdown += fmt::format("Values are means over {} = {} ({} runs each).\n\n", study.repeats.first,
-                            fmt::join(study.repeats.second, ", "), study.repeats.second.size());
+    markdown +=
+        fmt::format("Values are means over {} = {} ({} runs each).\n\n", study.repeats.first,
+                    fmt::join(study.repeats.second, ", "), study.repeats.second.size());
   }
-  markdown += fmt::format("Improvement: (baseline - value) / |baseline| x 100 against `{}` "
-                          "(positive is better).\n",
-                          study.variants[study.baseline].name);
+  markdown += fmt::format(
+      "Improvement: (baseline - value) / |baseline| x 100 against `{}` "
+      "(positive is better).\n",
+      study.variants[study.baseline].name);
   std::vector<std::string> columns;
   for (int point = 0; point < study.points(); ++point) {
     const std::string suffix = study.sweep.empty() ? "" : "[" + study.point_label(point) + "]";
-    for (const VariantSpec& variant : study.variants) csv += fmt::format(",{}{}", variant.name, suffix);
+    for (const VariantSpec& variant : study.variants)
+      csv += fmt::format(",{}{}", variant.name, suffix);
     for (int v = 0; v < variants; ++v) {
       if (v != study.baseline) {
         csv += fmt::format(",improvement_{}_vs_{}_pct{}", study.variants[v].name,
@@ -488,19 +517,23 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
   for (int point = 0; point < study.points(); ++point) {
     if (!study.sweep.empty()) markdown += fmt::format("\n## {}\n", study.point_label(point));
     markdown += "\n| metric | unit |";
-    for (const VariantSpec& variant : study.variants) markdown += fmt::format(" {} |", variant.name);
+    for (const VariantSpec& variant : study.variants)
+      markdown += fmt::format(" {} |", variant.name);
     for (int v = 0; v < variants; ++v) {
-      if (v != study.baseline) markdown += fmt::format(" {} vs {} [%] |", study.variants[v].name,
-                                                       study.variants[study.baseline].name);
+      if (v != study.baseline)
+        markdown += fmt::format(" {} vs {} [%] |", study.variants[v].name,
+                                study.variants[study.baseline].name);
     }
     markdown += "\n|---|---|";
     for (int v = 0; v < 2 * variants - 1; ++v) markdown += "---:|";
     markdown += "\n";
     for (std::size_t m = 0; m < metrics; ++m) {
       markdown += fmt::format("| {} | {} |", study.metrics[m].name, units[m]);
-      for (int v = 0; v < variants; ++v) markdown += fmt::format(" {} |", shown(value(point, v, m)));
+      for (int v = 0; v < variants; ++v)
+        markdown += fmt::format(" {} |", shown(value(point, v, m)));
       for (int v = 0; v < variants; ++v) {
-        if (v != study.baseline) markdown += fmt::format(" {} |", shown_percent(improvement(point, v, m)));
+        if (v != study.baseline)
+          markdown += fmt::format(" {} |", shown_percent(improvement(point, v, m)));
       }
       markdown += "\n";
     }

@@ -20,12 +20,12 @@ namespace hpsim {
 using Overrides = std::vector<std::pair<std::string, std::string>>;
 
 struct MetricSpec {
-  std::string name;    // column name in the summary
-  std::string output;  // recorded output it is computed from
-  std::string statistic;  // rms mean min max peak_to_peak wk_rms wd_rms wk_vdv wd_vdv
-                          // loop_energy loop_force_mode1..4 loop_hysteresis_rebound
-                          // loop_hysteresis_compression
-  double period = 0.0;    // loop metrics: the stroke period
+  std::string name;        // column name in the summary
+  std::string output;      // recorded output it is computed from
+  std::string statistic;   // rms mean min max peak_to_peak wk_rms wd_rms wk_vdv wd_vdv
+                           // loop_energy loop_force_mode1..4 loop_hysteresis_rebound
+                           // loop_hysteresis_compression
+  double period = 0.0;     // loop metrics: the stroke period
   double velocity = 0.34;  // loop metrics: branch velocity
   bool lower_is_better = true;
 };
@@ -37,9 +37,9 @@ struct VariantSpec {
 };
 
 struct StudyCase {
-  std::string name;     // folder name: variant, then sweep and repeat values
+  std::string name;  // folder name: variant, then sweep and repeat values
   int variant = 0;
-  int point = 0;        // index of the sweep combination
+  int point = 0;  // index of the sweep combination
   int repeat = 0;
   Overrides overrides;  // variant's, then the sweep's and the repeat's
 };

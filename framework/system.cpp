@@ -1,12 +1,12 @@
 #include "framework/system.hpp"
 
-#include "framework/local_jacobian.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "framework/local_jacobian.hpp"
 
 namespace hpsim {
 
@@ -38,7 +38,8 @@ void System::build_nets() {
   for (const Net& net : model_.nets) add_net(net.ports);
   // Ports a component joins internally share one net: merge theirs.
   for (std::size_t c = 0; c < components.size(); ++c) {
-    for (const auto& [first, second] : components[c].component->declaration().internal_connections) {
+    for (const auto& [first, second] :
+         components[c].component->declaration().internal_connections) {
       const int kept = port_nets_[c][first];
       const int merged = port_nets_[c][second];
       if (kept >= 0 && merged >= 0 && kept != merged) {
@@ -86,9 +87,8 @@ void System::build_nets() {
         start_imposed = true;
       } else if (spec.start && !start_imposed) {
         if (start && std::fabs(*start - *spec.start) > 1e-12 * std::max(1.0, std::fabs(*start))) {
-          const SourceLocation where = n < model_.nets.size()
-                                           ? model_.nets[n].location
-                                           : components[ref.component].location;
+          const SourceLocation where =
+              n < model_.nets.size() ? model_.nets[n].location : components[ref.component].location;
           throw ModelError(where, fmt::format("conflicting start {} on one net: {:g} {} from '{}' "
                                               "and {:g} {} from '{}'",
                                               info.across_name, *start, info.across_unit,
@@ -104,7 +104,8 @@ void System::build_nets() {
     }
     start_y_.push_back(start.value_or(info.across_start));
     nominal_.push_back(nominal > 0.0 ? nominal : info.across_nominal);
-    differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0 : 0.0);
+    differential_.push_back(derivative_used && !imposed && net.domain != Domain::kSignal ? 1.0
+                                                                                         : 0.0);
     variable_slot_.push_back(-1);
     free_at_rest_.push_back(false);
     kinetic_.push_back(false);
@@ -122,8 +123,7 @@ std::string System::variable_name(int index) const {
   }
   const Slot& slot = slots_[slot_index];
   const int local = index - slot.global_var[slot.layout.num_port_vars];
-  return slot.instance->name + "." +
-         slot.instance->component->declaration().variables[local].name;
+  return slot.instance->name + "." + slot.instance->component->declaration().variables[local].name;
 }
 
 std::string System::variable_owner(int index) const {
@@ -200,8 +200,10 @@ void System::build_slots() {
       slot.direct_layout.port_row[p] = row >= 0 ? slot.global_row[row] : -1;
     }
     const bool has_internal = slot.layout.num_internal > 0;
-    slot.direct_layout.num_port_vars = has_internal ? slot.global_var[slot.layout.num_port_vars] : 0;
-    slot.direct_layout.num_port_rows = has_internal ? slot.global_row[slot.layout.num_port_rows] : 0;
+    slot.direct_layout.num_port_vars =
+        has_internal ? slot.global_var[slot.layout.num_port_vars] : 0;
+    slot.direct_layout.num_port_rows =
+        has_internal ? slot.global_row[slot.layout.num_port_rows] : 0;
     if (declaration.time_events) timed_components_.push_back(static_cast<int>(c));
     slot.mode_offset = static_cast<int>(modes_.size());
     for (const ModeSpec& mode : declaration.modes) modes_.push_back(mode.initial);
@@ -209,7 +211,8 @@ void System::build_slots() {
     num_zero_crossings_ += static_cast<int>(declaration.zero_crossings.size());
     if (declaration.sample.period > 0.0) {
       const auto key = std::make_pair(declaration.sample.period, declaration.sample.offset);
-      auto [group, inserted] = sample_group_index.emplace(key, static_cast<int>(sample_groups_.size()));
+      auto [group, inserted] =
+          sample_group_index.emplace(key, static_cast<int>(sample_groups_.size()));
       if (inserted) sample_groups_.push_back(SampleGroup{key.first, key.second, {}});
       sample_groups_[group->second].components.push_back(static_cast<int>(c));
     }
@@ -280,9 +283,9 @@ void System::build_pattern() {
 
 void System::find_damped_velocities() {
   for (int i = 0; i < size(); ++i) {
-    const bool mechanical_net = i < num_nets() && differential_[i] > 0.5 &&
-                                (nets_[i].domain == Domain::kTranslational ||
-                                 nets_[i].domain == Domain::kRotational);
+    const bool mechanical_net =
+        i < num_nets() && differential_[i] > 0.5 &&
+        (nets_[i].domain == Domain::kTranslational || nets_[i].domain == Domain::kRotational);
     if (!mechanical_net && !kinetic_[i]) continue;
     const auto first = row_indices_.begin() + column_starts_[i];
     const auto last = row_indices_.begin() + column_starts_[i + 1];
@@ -337,17 +340,17 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
     gather(slot, y, yp);
     const std::size_t num_rows = slot.global_row.size();
     std::fill(local_r_.begin(), local_r_.begin() + static_cast<std::ptrdiff_t>(num_rows), 0.0);
-    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(),
-                                local_r_.data(), modes_.data() + slot.mode_offset, nullptr);
+    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
+                                modes_.data() + slot.mode_offset, nullptr);
     slot.instance->component->evaluate(equations);
     for (std::size_t i = 0; i < num_rows; ++i) {
       if (!std::isfinite(local_r_[i])) {
         if (finite && !first_non_finite_) {
           const int row = slot.global_row[i];
-          first_non_finite_ = NonFiniteResidual{
-              t, slot.instance->name,
-              row < num_nets() ? "balance of " + variable_name(row)
-                               : "equation of " + variable_name(row)};
+          first_non_finite_ =
+              NonFiniteResidual{t, slot.instance->name,
+                                row < num_nets() ? "balance of " + variable_name(row)
+                                                 : "equation of " + variable_name(row)};
         }
         finite = false;
       }
@@ -362,11 +365,10 @@ void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D
                             std::vector<D>& yps, std::vector<D>& rs, double* values) {
   const int num_vars = slot.layout.num_vars();
   const std::int64_t* positions = slot.jacobian_position.data();
-  evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
-                          local_yp_.data(), modes_.data() + slot.mode_offset, cj, ys, yps, rs,
-                          [&](int row, int var, double value) {
-                            values[positions[row * num_vars + var]] += value;
-                          });
+  evaluate_local_jacobian(
+      *slot.instance->component, slot.layout, t, local_y_.data(), local_yp_.data(),
+      modes_.data() + slot.mode_offset, cj, ys, yps, rs,
+      [&](int row, int var, double value) { values[positions[row * num_vars + var]] += value; });
 }
 
 void System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {
@@ -391,7 +393,8 @@ void System::zero_crossings(double t, const double* y, const double* yp, double*
     if (count == 0) continue;
     gather(slot, y, yp);
     const LocalState state = local_state(slot, t);
-    slot.instance->component->zero_crossings(state, std::span<double>(g + slot.zero_crossing_offset, count));
+    slot.instance->component->zero_crossings(
+        state, std::span<double>(g + slot.zero_crossing_offset, count));
   }
 }
 
@@ -449,7 +452,8 @@ void System::run_samples(const SampleGroup& group, double t, const double* y, co
 
 double System::next_time_event(double t) const {
   double next = kInfinity;
-  for (int c : timed_components_) next = std::min(next, slots_[c].instance->component->next_time_event(t));
+  for (int c : timed_components_)
+    next = std::min(next, slots_[c].instance->component->next_time_event(t));
   return next;
 }
 

@@ -49,7 +49,8 @@ class HarnessReader final : public ParameterReader {
           if (c == '[' || c == ']' || c == ',') c = ' ';
         }
         std::istringstream stream(items);
-        for (std::string item; stream >> item;) value.list.push_back(parse_value_as(item, spec.unit));
+        for (std::string item; stream >> item;)
+          value.list.push_back(parse_value_as(item, spec.unit));
         break;
       }
     }
@@ -66,7 +67,8 @@ class HarnessReader final : public ParameterReader {
   static ParameterValue placeholder(const ParameterSpec& spec) {
     ParameterValue value;
     double inside = 1.0;
-    if (std::isfinite(spec.bounds.lower) && inside <= spec.bounds.lower) inside = spec.bounds.lower + 1.0;
+    if (std::isfinite(spec.bounds.lower) && inside <= spec.bounds.lower)
+      inside = spec.bounds.lower + 1.0;
     if (std::isfinite(spec.bounds.upper) && inside >= spec.bounds.upper) {
       inside = std::isfinite(spec.bounds.lower) ? 0.5 * (spec.bounds.lower + spec.bounds.upper)
                                                 : spec.bounds.upper - 1.0;
@@ -94,7 +96,8 @@ ComponentHarness::ComponentHarness(const std::string& type,
   const Declaration& d = component_->declaration();
   for (const PortSpec& port : d.ports) {
     layout_.port_var.push_back(layout_.num_port_vars++);
-    layout_.port_row.push_back(port.direction == PortDirection::kInput ? -1 : layout_.num_port_rows++);
+    layout_.port_row.push_back(port.direction == PortDirection::kInput ? -1
+                                                                       : layout_.num_port_rows++);
     const DomainInfo& info = domain_info(port.domain);
     start_.push_back(port.start.value_or(info.across_start));
     nominal_.push_back(port.nominal > 0.0 ? port.nominal : info.across_nominal);
@@ -203,7 +206,8 @@ double ComponentHarness::jacobian_error() const {
       // difference quotient over each column's step.
       double term_size = 0.0;
       for (int col = 0; col < exact.cols(); ++col) {
-        const double size = std::max(std::max(std::fabs(y[col]), std::fabs(yp[col])), nominal_[col]);
+        const double size =
+            std::max(std::max(std::fabs(y[col]), std::fabs(yp[col])), nominal_[col]);
         term_size = std::max(term_size, std::fabs(approximate(row, col)) * size);
       }
       for (int col = 0; col < exact.cols(); ++col) {

@@ -65,9 +65,8 @@ struct Prefix {
 
 // "da" comes first so it is not read as an (unsupported) "d" prefix.
 constexpr Prefix kPrefixes[] = {
-    {"da", 1e1},  {"G", 1e9},  {"M", 1e6},         {"k", 1e3},         {"h", 1e2},
-    {"c", 1e-2},  {"m", 1e-3}, {"u", 1e-6},        {"\xC2\xB5", 1e-6}, {"\xCE\xBC", 1e-6},
-    {"n", 1e-9},
+    {"da", 1e1}, {"G", 1e9},  {"M", 1e6},         {"k", 1e3},         {"h", 1e2},  {"c", 1e-2},
+    {"m", 1e-3}, {"u", 1e-6}, {"\xC2\xB5", 1e-6}, {"\xCE\xBC", 1e-6}, {"n", 1e-9},
 };
 
 const UnitSymbol* find_exact(std::string_view symbol) {
@@ -140,7 +139,8 @@ class UnitParser {
     const std::string_view symbol = text_.substr(start, position_ - start);
     if (symbol.empty()) {
       fail(start == text_.size() ? "unit ends where a unit symbol was expected"
-                                 : "expected a unit symbol", start);
+                                 : "expected a unit symbol",
+           start);
     }
     const std::optional<Quantity> unit = find_unit_symbol(symbol);
     if (!unit) fail("unknown unit '" + std::string(symbol) + "'", start);
@@ -250,8 +250,8 @@ double parse_value_as(std::string_view text, std::string_view expected_unit) {
   }
   throw UnitError("'" + std::string(trimmed(text)) + "' has dimension " +
                       given.quantity.dimension.to_string() + " but '" +
-                      std::string(trimmed(expected_unit)) + "' (" +
-                      expected.dimension.to_string() + ") was expected",
+                      std::string(trimmed(expected_unit)) + "' (" + expected.dimension.to_string() +
+                      ") was expected",
                   0);
 }
 

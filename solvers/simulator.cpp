@@ -1,7 +1,5 @@
 #include "solvers/simulator.hpp"
 
-#include "solvers/static_equilibrium.hpp"
-
 #include <fmt/format.h>
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
@@ -17,6 +15,8 @@
 #include <exception>
 #include <numeric>
 #include <vector>
+
+#include "solvers/static_equilibrium.hpp"
 
 namespace hpsim {
 
@@ -55,8 +55,7 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_
     if (data->sparse) {
       std::copy(system.column_starts().begin(), system.column_starts().end(),
                 SM_INDEXPTRS_S(jacobian));
-      std::copy(system.row_indices().begin(), system.row_indices().end(),
-                SM_INDEXVALS_S(jacobian));
+      std::copy(system.row_indices().begin(), system.row_indices().end(), SM_INDEXVALS_S(jacobian));
       system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj, SM_DATA_S(jacobian));
     } else {
       system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
@@ -66,7 +65,8 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_
       const auto& rows = system.row_indices();
       for (int col = 0; col < system.size(); ++col) {
         sunrealtype* column = SUNDenseMatrix_Column(jacobian, col);
-        for (auto k = starts[col]; k < starts[col + 1]; ++k) column[rows[k]] = data->sparse_values[k];
+        for (auto k = starts[col]; k < starts[col + 1]; ++k)
+          column[rows[k]] = data->sparse_values[k];
       }
     }
     return 0;
@@ -159,14 +159,16 @@ class Integrator {
     N_VDestroy(id);
     check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
     if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");
-    if (settings.initial_step > 0) check(IDASetInitStep(ida_, settings.initial_step), "IDASetInitStep");
+    if (settings.initial_step > 0)
+      check(IDASetInitStep(ida_, settings.initial_step), "IDASetInitStep");
     if (system.num_zero_crossings() > 0) {
       check(IDARootInit(ida_, system.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
     }
     data_.sparse = settings.linear_solver == "klu" ||
                    (settings.linear_solver == "auto" && n > kDenseThreshold);
     if (data_.sparse) {
-      matrix_ = SUNSparseMatrix(n, n, static_cast<sunindextype>(system.nonzeros()), CSC_MAT, context_);
+      matrix_ =
+          SUNSparseMatrix(n, n, static_cast<sunindextype>(system.nonzeros()), CSC_MAT, context_);
       solver_ = SUNLinSol_KLU(y_, matrix_, context_);
       statistics_.linear_solver = "klu";
     } else {
@@ -227,7 +229,8 @@ class Integrator {
     while (t < t_end && !same_time(t, t_end)) {
       const double t_output = std::min(t0 + static_cast<double>(output_index) * interval, t_end);
       double t_stop = std::min(t_end, system_.next_time_event(t));
-      for (std::size_t g = 0; g < next_sample.size(); ++g) t_stop = std::min(t_stop, sample_time(g));
+      for (std::size_t g = 0; g < next_sample.size(); ++g)
+        t_stop = std::min(t_stop, sample_time(g));
       check(IDASetStopTime(ida_, t_stop), "IDASetStopTime");
       const double t_out = std::min(t_output, t_stop);
       sunrealtype t_reached = t;
@@ -243,7 +246,8 @@ class Integrator {
           events_at_instant = 0;
           last_event_time = t;
         }
-        system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), found.data());
+        system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
+                                      found.data());
         ++statistics_.zero_crossing_events;
         restart(t, t + interval);
       } else if (same_time(t, t_stop) && !same_time(t, t_end)) {
@@ -294,11 +298,13 @@ class Integrator {
       if (flag < 0) fail(flag, "settling (start: settle)");
       double fastest = 0.0;
       for (int var : system_.damped_velocities()) {
-        fastest = std::max(fastest, std::fabs(N_VGetArrayPointer(y_)[var] - system_.start_y()[var]));
+        fastest =
+            std::max(fastest, std::fabs(N_VGetArrayPointer(y_)[var] - system_.start_y()[var]));
       }
       if (fastest < 1e-9) break;
     }
-    for (int var : system_.damped_velocities()) N_VGetArrayPointer(y_)[var] = system_.start_y()[var];
+    for (int var : system_.damped_velocities())
+      N_VGetArrayPointer(y_)[var] = system_.start_y()[var];
     system_.set_settling(false);
     if (system_.num_zero_crossings() > 0) {
       check(IDARootInit(ida_, system_.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
@@ -345,7 +351,8 @@ class Integrator {
   [[noreturn]] void fail_chattering(double t, const std::vector<int>& found) {
     std::string names;
     for (std::size_t i = 0; i < found.size(); ++i) {
-      if (found[i] != 0) names += (names.empty() ? "" : ", ") + system_.zero_crossing_name(static_cast<int>(i));
+      if (found[i] != 0)
+        names += (names.empty() ? "" : ", ") + system_.zero_crossing_name(static_cast<int>(i));
     }
     throw SimulationError(fmt::format(
         "simulation failed at t = {:.9g} s: more than {} events at one instant (chattering) in "
@@ -382,7 +389,8 @@ class Integrator {
       auto weighted = [&](int i) {
         return std::fabs(N_VGetArrayPointer(errors)[i] * N_VGetArrayPointer(weights_)[i]);
       };
-      std::sort(order.begin(), order.end(), [&](int a, int b) { return weighted(a) > weighted(b); });
+      std::sort(order.begin(), order.end(),
+                [&](int a, int b) { return weighted(a) > weighted(b); });
       const int shown = std::min(n, 5);
       if (shown > 0 && weighted(order[0]) > 0) {
         text += "\n  largest weighted local errors:";

@@ -27,7 +27,8 @@ struct Problem {
 
 void load_unknowns(Problem& problem, N_Vector u) {
   const double* values = N_VGetArrayPointer(u);
-  for (std::size_t k = 0; k < problem.free_vars.size(); ++k) problem.y[problem.free_vars[k]] = values[k];
+  for (std::size_t k = 0; k < problem.free_vars.size(); ++k)
+    problem.y[problem.free_vars[k]] = values[k];
 }
 
 int equilibrium_residual(N_Vector u, N_Vector f, void* user) {
@@ -57,7 +58,8 @@ int equilibrium_jacobian(N_Vector u, N_Vector, SUNMatrix jacobian, void* user, N
   for (std::size_t k = 0; k < problem.free_vars.size(); ++k) {
     const int col = problem.free_vars[k];
     sunrealtype* column = SUNDenseMatrix_Column(jacobian, static_cast<sunindextype>(k));
-    for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1]; ++entry) {
+    for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1];
+         ++entry) {
       const int row = problem.row_of[system.row_indices()[entry]];
       if (row >= 0) column[row] = problem.jacobian_values[entry];
     }
@@ -116,11 +118,12 @@ EquilibriumReport solve_static_equilibrium(System& system, double t0, std::vecto
   std::vector<double> row_scale(problem.rows.size(), 0.0);
   for (std::size_t k = 0; k < problem.free_vars.size(); ++k) {
     const int col = problem.free_vars[k];
-    for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1]; ++entry) {
+    for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1];
+         ++entry) {
       const int row = problem.row_of[system.row_indices()[entry]];
       if (row >= 0) {
-        row_scale[row] = std::max(row_scale[row], std::fabs(problem.jacobian_values[entry]) *
-                                                      system.nominal()[col]);
+        row_scale[row] = std::max(
+            row_scale[row], std::fabs(problem.jacobian_values[entry]) * system.nominal()[col]);
       }
     }
   }

@@ -38,7 +38,8 @@ inline SimulationRun simulate_model(Model model) {
 }
 
 // A netlist file of the source tree, e.g. "models/basics/two_volumes.yaml".
-inline SimulationRun simulate_file(const std::string& relative_path, const LoadOptions& options = {}) {
+inline SimulationRun simulate_file(const std::string& relative_path,
+                                   const LoadOptions& options = {}) {
   return simulate_model(load_model(std::string(HPSIM_SOURCE_DIR) + "/" + relative_path, options));
 }
 

@@ -20,7 +20,8 @@ SimulationRun run_basic(const std::string& file, const LoadOptions& options = {}
 }
 
 // Times where `values` crosses zero downwards or upwards, by linear interpolation.
-std::vector<double> zero_crossings(const std::vector<double>& t, const std::vector<double>& values) {
+std::vector<double> zero_crossings(const std::vector<double>& t,
+                                   const std::vector<double>& values) {
   std::vector<double> crossings;
   for (std::size_t i = 1; i < values.size(); ++i) {
     if ((values[i - 1] < 0) != (values[i] < 0)) {
@@ -58,11 +59,11 @@ TEST(MassSpringDamper, FreeVibrationMatchesClosedForm) {
   auto x_at = [&](double t) {
     const std::size_t i = static_cast<std::size_t>(std::lround(t / 1e-3));
     const double s = (t - run.recorder.times[i]) / 1e-3;
-    return x[i] + 0.5 * s * (x[i + 1] - x[i - 1]) + 0.5 * s * s * (x[i + 1] - 2.0 * x[i] + x[i - 1]);
+    return x[i] + 0.5 * s * (x[i + 1] - x[i - 1]) +
+           0.5 * s * s * (x[i + 1] - 2.0 * x[i] + x[i - 1]);
   };
-  const double decay_rate =
-      std::log(std::fabs(x_at(extrema.front()) / x_at(extrema.back()))) /
-      (extrema.back() - extrema.front());
+  const double decay_rate = std::log(std::fabs(x_at(extrema.front()) / x_at(extrema.back()))) /
+                            (extrema.back() - extrema.front());
   EXPECT_NEAR(decay_rate, zeta * wn, 1e-5 * zeta * wn);
 }
 
@@ -74,7 +75,8 @@ TEST(OrificeFill, PressureRiseMatchesQuadrature) {
   const double transition = 1e3;
   auto dt_dp = [&](double p) {
     const double dp = supply - p;
-    const double q = cq_area * std::sqrt(2.0 / rho) * dp / std::sqrt(std::sqrt(dp * dp + transition * transition));
+    const double q = cq_area * std::sqrt(2.0 / rho) * dp /
+                     std::sqrt(std::sqrt(dp * dp + transition * transition));
     return volume / (bulk * q);
   };
   auto time_to_reach = [&](double p) {
@@ -141,7 +143,8 @@ connections:
   - [shaft.b, flywheel.p]
 outputs: {phi: flywheel.phi, torque: support.torque}
 simulation: {t_end: 2 s, output_interval: 10 ms, rtol: 1e-9, atol: 1e-10}
-)", "torsion.yaml");
+)",
+                                                   "torsion.yaml");
   const std::vector<double> phi = run.column("phi");
   const std::vector<double> torque = run.column("torque");
   for (std::size_t i = 0; i < phi.size(); ++i) {

@@ -117,7 +117,8 @@ class Cli : public ::testing::Test {
 // The first time `x` changes sign, by linear interpolation.
 double first_zero_crossing(const std::vector<double>& t, const std::vector<double>& x) {
   for (std::size_t i = 1; i < x.size(); ++i) {
-    if ((x[i - 1] < 0) != (x[i] < 0)) return t[i - 1] + x[i - 1] / (x[i - 1] - x[i]) * (t[i] - t[i - 1]);
+    if ((x[i - 1] < 0) != (x[i] < 0))
+      return t[i - 1] + x[i - 1] / (x[i - 1] - x[i]) * (t[i] - t[i - 1]);
   }
   return NAN;
 }
@@ -160,7 +161,8 @@ TEST_F(Cli, TEndShortensTheRun) {
 TEST_F(Cli, SetChangesTheResult) {
   const std::string model = kModels + "mass_spring_damper.yaml";
   ASSERT_EQ(hpsim({"run", model, "-o", "light.csv", "--t-end", "1 s"}).exit_code, 0);
-  const CommandResult heavy = hpsim({"run", model, "-o", "heavy.csv", "--t-end", "1 s", "--set", "m=2 kg"});
+  const CommandResult heavy =
+      hpsim({"run", model, "-o", "heavy.csv", "--t-end", "1 s", "--set", "m=2 kg"});
   ASSERT_EQ(heavy.exit_code, 0) << heavy.err;
   std::vector<double> t_light, t_heavy;
   const std::vector<double> x_light = column("light.csv", "x", &t_light);
@@ -179,12 +181,15 @@ TEST_F(Cli, CheckPrintsTheSystemSize) {
   ASSERT_EQ(msd.exit_code, 0) << msd.err;
   EXPECT_NE(msd.out.find("components: 4\n"), std::string::npos) << msd.out;
   EXPECT_NE(msd.out.find("nets: 2\n"), std::string::npos) << msd.out;
-  EXPECT_NE(msd.out.find("unknowns: 5 (3 differential, 2 algebraic)"), std::string::npos) << msd.out;
+  EXPECT_NE(msd.out.find("unknowns: 5 (3 differential, 2 algebraic)"), std::string::npos)
+      << msd.out;
   EXPECT_NE(msd.out.find("Jacobian nonzeros: 15\n"), std::string::npos) << msd.out;
   // The chamber's pressure is differential; the supply's pressure and flow are algebraic.
-  const CommandResult fill = hpsim({"check", kModels + "orifice_fill.yaml", "--set", "supply=50 bar"});
+  const CommandResult fill =
+      hpsim({"check", kModels + "orifice_fill.yaml", "--set", "supply=50 bar"});
   ASSERT_EQ(fill.exit_code, 0) << fill.err;
-  EXPECT_NE(fill.out.find("unknowns: 3 (1 differential, 2 algebraic)"), std::string::npos) << fill.out;
+  EXPECT_NE(fill.out.find("unknowns: 3 (1 differential, 2 algebraic)"), std::string::npos)
+      << fill.out;
   EXPECT_TRUE(files().empty());
 }
 
@@ -198,12 +203,14 @@ TEST_F(Cli, ListAndDescribe) {
   ASSERT_EQ(volume.exit_code, 0) << volume.err;
   for (const char* text : {"ports:", "hydraulic (pressure [Pa]", "parameters:", "volume ",
                            "required, > 0 m^3", "q = (V / B) dp/dt"}) {
-    EXPECT_NE(volume.out.find(text), std::string::npos) << "no '" << text << "' in:\n" << volume.out;
+    EXPECT_NE(volume.out.find(text), std::string::npos) << "no '" << text << "' in:\n"
+                                                        << volume.out;
   }
 
   const CommandResult unknown = hpsim({"describe", "nosuch.type"});
   EXPECT_NE(unknown.exit_code, 0);
-  EXPECT_NE(unknown.err.find("unknown component type 'nosuch.type'"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("unknown component type 'nosuch.type'"), std::string::npos)
+      << unknown.err;
 }
 
 TEST_F(Cli, NetlistErrorIsLocatedAndLeavesNoOutput) {

@@ -40,7 +40,7 @@ TEST(Comfort, WeightingsHaveTheStandardShape) {
   EXPECT_NEAR(weighting_gain(Weighting::kWk, 4.0), 0.967, 0.005);
   EXPECT_NEAR(weighting_gain(Weighting::kWk, 6.3), 1.054, 0.005);
   EXPECT_NEAR(weighting_gain(Weighting::kWk, 8.0), 1.036, 0.005);
-  EXPECT_LT(weighting_gain(Weighting::kWk, 0.1), 0.1);   // the high pass at 0.4 Hz
+  EXPECT_LT(weighting_gain(Weighting::kWk, 0.1), 0.1);  // the high pass at 0.4 Hz
   EXPECT_NEAR(weighting_gain(Weighting::kWd, 1.0), 1.011, 0.005);
   EXPECT_NEAR(weighting_gain(Weighting::kWd, 8.0), 0.253, 0.005);  // falls as 2 Hz / f
 }
@@ -49,8 +49,10 @@ TEST(Comfort, VibrationDoseValueOfASine) {
   // VDV of A sin(wt) over T whole periods: A (3T/8)^(1/4).
   const double dt = 1e-4, amplitude = 2.0, duration = 10.0;
   std::vector<double> signal(static_cast<std::size_t>(duration / dt));
-  for (std::size_t i = 0; i < signal.size(); ++i) signal[i] = amplitude * std::sin(2 * M_PI * 5.0 * i * dt);
-  EXPECT_NEAR(vibration_dose_value(signal, dt), amplitude * std::pow(3.0 * duration / 8.0, 0.25), 1e-4);
+  for (std::size_t i = 0; i < signal.size(); ++i)
+    signal[i] = amplitude * std::sin(2 * M_PI * 5.0 * i * dt);
+  EXPECT_NEAR(vibration_dose_value(signal, dt), amplitude * std::pow(3.0 * duration / 8.0, 0.25),
+              1e-4);
 }
 
 }  // namespace

@@ -56,11 +56,14 @@ TEST(DamperRig, ProposedDamperConservesFluidInItsClosedCircuit) {
   double net_volume = 0.0;
   for (std::size_t i = 1; i < q_in_upper.size(); ++i) {
     const double dt = run.recorder.times[i] - run.recorder.times[i - 1];
-    net_volume += 0.5 * dt * ((q_in_upper[i] - q_out_upper[i]) + (q_in_upper[i - 1] - q_out_upper[i - 1]));
+    net_volume +=
+        0.5 * dt * ((q_in_upper[i] - q_out_upper[i]) + (q_in_upper[i - 1] - q_out_upper[i - 1]));
   }
   // Gas volume from the polytropic law at the recorded gas pressure.
   const double v0 = 0.2e-3, p_pre = 5.3e6, gamma = 1.4;
-  auto gas_volume = [&](double p) { return p > p_pre ? v0 * std::pow(p_pre / p, 1.0 / gamma) : v0; };
+  auto gas_volume = [&](double p) {
+    return p > p_pre ? v0 * std::pow(p_pre / p, 1.0 / gamma) : v0;
+  };
   const double liquid_change = gas_volume(p_gas.front()) - gas_volume(p_gas.back());
   EXPECT_GT(std::fabs(net_volume), 1e-7);  // the valves did pass fluid
   EXPECT_NEAR(net_volume, liquid_change, 0.02 * std::fabs(liquid_change) + 2e-9);

@@ -23,7 +23,8 @@ TEST(Docs, EveryTypeDescribesItsEquationAndParameters) {
   for (const ComponentType* type : Registry::instance().all()) {
     const std::string text = describe_text(*type);
     EXPECT_NE(text.find("ports:"), std::string::npos) << type->name;
-    EXPECT_GT(type->description.size(), 20u) << type->name << " needs a description with its equation";
+    EXPECT_GT(type->description.size(), 20u)
+        << type->name << " needs a description with its equation";
     const Declaration declaration = declaration_of(*type);
     for (const ParameterSpec& parameter : declaration.parameters) {
       EXPECT_FALSE(parameter.description.empty()) << type->name << "." << parameter.name;

@@ -14,7 +14,9 @@ namespace {
 
 using EventRun = testing::SimulationRun;
 
-EventRun simulate_text(const std::string& text) { return testing::simulate_text(text, "events.yaml"); }
+EventRun simulate_text(const std::string& text) {
+  return testing::simulate_text(text, "events.yaml");
+}
 
 // An integrator driven by a relay on its own output: a triangle wave between 0 and 1
 // with slope +-1, switching exactly at t = 1, 2, 3, ...

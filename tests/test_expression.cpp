@@ -1,5 +1,3 @@
-#include "framework/expression.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,8 @@
 #include <numbers>
 #include <random>
 #include <string>
+
+#include "framework/expression.hpp"
 
 namespace hpsim {
 namespace {
@@ -16,12 +16,9 @@ Quantity evaluate(std::string_view text) { return evaluate_expression(text, Para
 // A resolver over a few parameters, some of them with qualified names.
 Quantity evaluate_with_parameters(std::string_view text) {
   static const std::map<std::string, Quantity, std::less<>> parameters = {
-      {"area", parse_quantity("20 cm^2")},
-      {"d", parse_quantity("60 mm")},
-      {"p0", parse_quantity("70 bar")},
-      {"n", Quantity{3.0, {}}},
-      {"pump.flow", parse_quantity("12 L/min")},
-      {"zero", Quantity{0.0, {}}},
+      {"area", parse_quantity("20 cm^2")},       {"d", parse_quantity("60 mm")},
+      {"p0", parse_quantity("70 bar")},          {"n", Quantity{3.0, {}}},
+      {"pump.flow", parse_quantity("12 L/min")}, {"zero", Quantity{0.0, {}}},
   };
   return evaluate_expression(text, [](std::string_view name) -> std::optional<Quantity> {
     const auto found = parameters.find(name);
@@ -237,9 +234,9 @@ TEST(Expression, LongFlatExpressionsAreFine) {
 // an ExpressionError.
 TEST(Expression, RandomInputOnlyThrowsExpressionError) {
   static const char* const kPieces[] = {
-      "1",   "2.5", "1e3", ".",  "e",   "+",   "-",   "*",    "/",   "^",    "(",    ")",
-      ",",   " ",   "$d",  "$",  "m",   "s",   "kg",  "min",  "min(", "sqrt(", "pi", "g_n",
-      "%",   "1e999", "0", "\xC2\xB5", "\xff", "#", "$area", "pow(", "mm", "abs(", "_", "x",
+      "1", "2.5",   "1e3", ".",        "e",    "+", "-",     "*",    "/",    "^",     "(",  ")",
+      ",", " ",     "$d",  "$",        "m",    "s", "kg",    "min",  "min(", "sqrt(", "pi", "g_n",
+      "%", "1e999", "0",   "\xC2\xB5", "\xff", "#", "$area", "pow(", "mm",   "abs(",  "_",  "x",
   };
   std::mt19937 random(12345);
   std::uniform_int_distribution<std::size_t> pick(0, std::size(kPieces) - 1);

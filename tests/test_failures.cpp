@@ -40,7 +40,8 @@ namespace {
 void register_breaking_volume() {
   static const bool registered = [] {
     Registry::instance().set_origin("tests/test_failures.cpp");
-    Registry::instance().add({"test.breaking_volume", BreakingVolume::kDescription,
+    Registry::instance().add({"test.breaking_volume",
+                              BreakingVolume::kDescription,
                               [](Builder& b) -> std::unique_ptr<Component> {
                                 return std::make_unique<BreakingVolume>(b);
                               },

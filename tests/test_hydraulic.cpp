@@ -16,7 +16,9 @@ namespace {
 
 using Result = testing::SimulationRun;
 
-Result simulate_text(const std::string& text) { return testing::simulate_text(text, "hydraulic.yaml"); }
+Result simulate_text(const std::string& text) {
+  return testing::simulate_text(text, "hydraulic.yaml");
+}
 
 constexpr double kRho = 850.0;
 
@@ -94,8 +96,10 @@ TEST(CheckValve, OrificeLawOpensLinearlyBetweenCrackingAndSaturation) {
   oil.air_fraction = 0.0;
   oil.bulk_modulus = 1e15;
   ComponentHarness valve("hydraulic.check_valve",
-                         {{"law", "orifice"}, {"cracking_pressure", "0.5 MPa"},
-                          {"saturation_pressure", "1.5 MPa"}, {"diameter", "4 mm"},
+                         {{"law", "orifice"},
+                          {"cracking_pressure", "0.5 MPa"},
+                          {"saturation_pressure", "1.5 MPa"},
+                          {"diameter", "4 mm"},
                           {"transition_pressure", "1 Pa"}},
                          oil);
   const int a = valve.port_slot("a");
@@ -136,7 +140,8 @@ simulation: {t_end: 2 s, output_interval: 1 ms, rtol: 1e-8}
     const bool falling = dp[i] < dp[i - 1];
     if (flow[i] > 0 && dp[i] < 5e5) {
       ++flowing_below_cracking;
-      EXPECT_TRUE(falling) << "open below cracking only on the falling side, t = " << run.recorder.times[i];
+      EXPECT_TRUE(falling) << "open below cracking only on the falling side, t = "
+                           << run.recorder.times[i];
       EXPECT_GT(dp[i], 4e5 - 1e3);
     }
     if (flow[i] == 0 && dp[i] > 5e5 + 1e3) {
@@ -328,7 +333,8 @@ simulation: {t_end: 0.15 s, output_interval: 0.5 ms, rtol: 1e-9, atol: 1e-10}
     const double expected =
         t < 0 ? 0.0
               : 0.5 * (1.0 - std::exp(-zeta * wn * t) *
-                                 (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t)));
+                                 (std::cos(wd * t) +
+                                  zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t)));
     EXPECT_NEAR(x[i], expected, 1e-6) << t;
   }
 }

@@ -34,11 +34,14 @@ const std::map<std::string, std::vector<Variant>>& variants() {
       {"hydraulic.turbulent_orifice",
        {{{{"diameter", "1 mm"}}}, {{{"diameter", "1 mm"}, {"transition_pressure", "10 Pa"}}}}},
       {"hydraulic.orifice", {{{{"diameter", "1 mm"}}, 0.2}, {{{"diameter", "2 mm"}}, 3.0}}},
-      {"hydraulic.chamber", {{{{"volume", "1 L"}, {"p0", "20 bar"}, {"ports", "3"}}, 0.5},
-                             {{{"volume", "1 L"}, {"p0", "1 bar"}}, 0.9}}},
+      {"hydraulic.chamber",
+       {{{{"volume", "1 L"}, {"p0", "20 bar"}, {"ports", "3"}}, 0.5},
+        {{{"volume", "1 L"}, {"p0", "1 bar"}}, 0.9}}},
       {"hydraulic.check_valve",
        {{{{"cracking_pressure", "0.5 bar"}, {"gradient", "1 L/min/bar"}}, 1.0},
-        {{{"law", "orifice"}, {"cracking_pressure", "0.5 bar"}, {"saturation_pressure", "2 bar"},
+        {{{"law", "orifice"},
+          {"cracking_pressure", "0.5 bar"},
+          {"saturation_pressure", "2 bar"},
           {"diameter", "3 mm"}},
          1.0},
         {{{"cracking_pressure", "0.5 bar"}, {"gradient", "1 L/min/bar"}, {"hysteresis", "0.2 bar"}},
@@ -47,30 +50,53 @@ const std::map<std::string, std::vector<Variant>>& variants() {
        {{{{"volume", "0.5 L"}, {"precharge", "53 bar"}, {"p0", "70 bar"}}, 0.1},
         {{{"volume", "0.5 L"}, {"precharge", "53 bar"}, {"p0", "40 bar"}}, 0.1}}},
       {"hydraulic.cylinder",
-       {{{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
-          {"p0", "70 bar"}, {"coulomb_friction", "100 N"}, {"viscous_friction", "50 N*s/m"}},
+       {{{{"piston_diameter", "60 mm"},
+          {"rod_diameter", "30 mm"},
+          {"stroke", "0.2 m"},
+          {"p0", "70 bar"},
+          {"coulomb_friction", "100 N"},
+          {"viscous_friction", "50 N*s/m"}},
          0.1},
-        {{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
-          {"p0", "70 bar"}, {"z0", "0.1 m"}},
+        {{{"piston_diameter", "60 mm"},
+          {"rod_diameter", "30 mm"},
+          {"stroke", "0.2 m"},
+          {"p0", "70 bar"},
+          {"z0", "0.1 m"}},
          0.1},
-        {{{"piston_diameter", "60 mm"}, {"rod_diameter", "30 mm"}, {"stroke", "0.2 m"},
-          {"p0", "70 bar"}, {"z0", "-0.1 m"}},
+        {{{"piston_diameter", "60 mm"},
+          {"rod_diameter", "30 mm"},
+          {"stroke", "0.2 m"},
+          {"p0", "70 bar"},
+          {"z0", "-0.1 m"}},
          0.1}}},
       {"hydraulic.servo_valve",
        {{{{"max_area", "5 mm^2"}}, 2.0}, {{{"max_area", "5 mm^2"}, {"hysteresis", "0.1"}}, 2.0}}},
       {"hydraulic.line", {{{{"diameter", "13 mm"}, {"length", "2.5 m"}, {"p0", "30 bar"}}, 0.2}}},
       {"hydraulic.flow_source", {{{{"flow", "12 L/min"}}}}},
       {"vehicle.tyre",
-       {{{{"stiffness", "848 kN/m"}, {"radius", "0.5 m"}, {"longitudinal_stiffness", "190 kN"},
-          {"cornering_stiffness", "199 kN/rad"}, {"damping", "500 N*s/m"}}, 1.0},
-        {{{"stiffness", "848 kN/m"}, {"radius", "0.5 m"}, {"longitudinal_stiffness", "190 kN"},
-          {"cornering_stiffness", "199 kN/rad"}, {"model", "linear"}}, 1.0}}},
+       {{{{"stiffness", "848 kN/m"},
+          {"radius", "0.5 m"},
+          {"longitudinal_stiffness", "190 kN"},
+          {"cornering_stiffness", "199 kN/rad"},
+          {"damping", "500 N*s/m"}},
+         1.0},
+        {{{"stiffness", "848 kN/m"},
+          {"radius", "0.5 m"},
+          {"longitudinal_stiffness", "190 kN"},
+          {"cornering_stiffness", "199 kN/rad"},
+          {"model", "linear"}},
+         1.0}}},
       {"vehicle.anti_roll_bar", {{{{"stiffness", "80 kN*m/rad"}, {"track", "2.16 m"}}, 1.0}}},
       {"vehicle.rigid_body",
-       {{{{"mass", "16000 kg"}, {"inertia_xx", "5238 kg*m^2"}, {"inertia_yy", "43361 kg*m^2"},
-          {"inertia_zz", "44746 kg*m^2"}, {"inertia_xz", "500 kg*m^2"},
-          {"points_x", "[2.9, 2.9, -3.2]"}, {"points_y", "[1.08, -1.08, 0]"},
-          {"points_z", "[-0.5, -0.5, -0.6]"}, {"u0", "20 m/s"}},
+       {{{{"mass", "16000 kg"},
+          {"inertia_xx", "5238 kg*m^2"},
+          {"inertia_yy", "43361 kg*m^2"},
+          {"inertia_zz", "44746 kg*m^2"},
+          {"inertia_xz", "500 kg*m^2"},
+          {"points_x", "[2.9, 2.9, -3.2]"},
+          {"points_y", "[1.08, -1.08, 0]"},
+          {"points_z", "[-0.5, -0.5, -0.6]"},
+          {"u0", "20 m/s"}},
          1.0}}},
   };
   return table;
@@ -146,13 +172,17 @@ void expect_assembled_jacobian_exact(const std::string& model_file) {
     perturbed_residual(-1.0, minus);
     for (int row = 0; row < n; ++row) {
       const double fd = (plus[row] - minus[row]) / (2.0 * h);
-      EXPECT_NEAR(exact(row, col), fd, 1e-6 * (std::fabs(fd) + exact.row(row).cwiseAbs().maxCoeff()))
-          << model_file << " row " << row << " col " << col << " (" << system.variable_name(col) << ")";
+      EXPECT_NEAR(exact(row, col), fd,
+                  1e-6 * (std::fabs(fd) + exact.row(row).cwiseAbs().maxCoeff()))
+          << model_file << " row " << row << " col " << col << " (" << system.variable_name(col)
+          << ")";
     }
   }
 }
 
-TEST(AssembledJacobian, MassSpringDamper) { expect_assembled_jacobian_exact("mass_spring_damper.yaml"); }
+TEST(AssembledJacobian, MassSpringDamper) {
+  expect_assembled_jacobian_exact("mass_spring_damper.yaml");
+}
 TEST(AssembledJacobian, OrificeFill) { expect_assembled_jacobian_exact("orifice_fill.yaml"); }
 TEST(AssembledJacobian, TwoVolumes) { expect_assembled_jacobian_exact("two_volumes.yaml"); }
 

@@ -55,15 +55,17 @@ TEST(LoaderErrors, UnknownComponentType) {
   expect_error(R"(components:
   body: {type: translational.nosuch}
 )",
-               "net.yaml:2:16", {"component 'body'", "unknown component type 'translational.nosuch'"});
+               "net.yaml:2:16",
+               {"component 'body'", "unknown component type 'translational.nosuch'"});
 }
 
 TEST(LoaderErrors, UnknownParameter) {
-  expect_error(R"(components:
+  expect_error(
+      R"(components:
   body: {type: translational.mass, mass: 1 kg, colour: red}
 )",
-               "net.yaml:2:48",
-               {"component 'body' (translational.mass)", "unknown parameter 'colour'", "mass, gravity"});
+      "net.yaml:2:48",
+      {"component 'body' (translational.mass)", "unknown parameter 'colour'", "mass, gravity"});
 }
 
 TEST(LoaderErrors, MissingRequiredParameter) {

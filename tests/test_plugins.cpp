@@ -61,8 +61,9 @@ simulation: {t_end: 1 s, output_interval: 0.1 s}
 }
 
 TEST(Plugins, MissingFileIsNamed) {
-  EXPECT_NE(plugin_error("/nonexistent/libnothing.so").find("'/nonexistent/libnothing.so': no such file"),
-            std::string::npos);
+  EXPECT_NE(
+      plugin_error("/nonexistent/libnothing.so").find("'/nonexistent/libnothing.so': no such file"),
+      std::string::npos);
 }
 
 TEST(Plugins, ALibraryWithoutTheMarkerIsNotAPlugin) {
@@ -89,7 +90,8 @@ TEST(Plugins, ANetlistNamesThePluginEntryThatFailed) {
     load_model_from_string("plugins: [missing.so]\ncomponents: {}\n", "/tmp/plugins.yaml");
     ADD_FAILURE() << "loaded";
   } catch (const ModelError& error) {
-    EXPECT_NE(std::string(error.what()).find("/tmp/plugins.yaml:1:11: plugin '/tmp/missing.so': no such file"),
+    EXPECT_NE(std::string(error.what())
+                  .find("/tmp/plugins.yaml:1:11: plugin '/tmp/missing.so': no such file"),
               std::string::npos)
         << error.what();
   }

@@ -36,7 +36,8 @@ TEST(QuarterCar, LinearModelMatchesTheClosedFormFrequencyResponse) {
                          {"road.amplitude", "10 mm"},
                          {"road.frequency", std::to_string(frequency)}};
     options.t_end = 24.0;
-    const testing::SimulationRun run = testing::simulate_file("models/quarter_car/linear.yaml", options);
+    const testing::SimulationRun run =
+        testing::simulate_file("models/quarter_car/linear.yaml", options);
     const MemoryRecorder& recorder = run.recorder;
     // Amplitude by projection on sin and cos over the last whole periods (t >= 12 s:
     // the transient has decayed by e^-20).
@@ -106,7 +107,8 @@ TEST(QuarterCar, ProposedAndHydraulicDampersRideBetterThanTheHydroPneumatic) {
   EXPECT_LT(proposed.at("sprung_acc"), 0.85 * hydro_pneumatic.at("sprung_acc"));
   EXPECT_LT(hydraulic.at("sprung_acc"), 0.85 * hydro_pneumatic.at("sprung_acc"));
   for (const char* similar : {"sprung_disp", "tyre_load"}) {
-    EXPECT_NEAR(proposed.at(similar), hydraulic.at(similar), 0.1 * hydraulic.at(similar)) << similar;
+    EXPECT_NEAR(proposed.at(similar), hydraulic.at(similar), 0.1 * hydraulic.at(similar))
+        << similar;
     EXPECT_NEAR(hydro_pneumatic.at(similar), hydraulic.at(similar), 0.15 * hydraulic.at(similar))
         << similar;
   }

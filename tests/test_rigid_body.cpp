@@ -38,7 +38,8 @@ components:
 outputs: {p: body.p, q: body.q, r: body.r, energy: body.energy}
 simulation: {t_end: 20 s, output_interval: 10 ms, rtol: 1e-10, atol: 1e-12}
 )");
-  const auto p = run.column("p"), q = run.column("q"), r = run.column("r"), energy = run.column("energy");
+  const auto p = run.column("p"), q = run.column("q"), r = run.column("r"),
+             energy = run.column("energy");
   auto momentum = [&](std::size_t i) { return std::hypot(10 * p[i], 20 * q[i], 30 * r[i]); };
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_NEAR(energy[i], energy[0], 1e-7 * energy[0]);
@@ -90,7 +91,8 @@ TEST(RigidBody, HeavePitchAndRollFrequenciesOnSprings) {
     for (std::size_t i = 0; i < response.size(); ++i) {
       const double t = 0.005 * static_cast<double>(i);
       const double expected = mode.sign * mode.rate / mode.omega * std::sin(mode.omega * t);
-      EXPECT_NEAR(response[i], expected, 2e-3 * mode.rate / mode.omega) << mode.output << " t = " << t;
+      EXPECT_NEAR(response[i], expected, 2e-3 * mode.rate / mode.omega)
+          << mode.output << " t = " << t;
     }
   }
 }
@@ -108,7 +110,8 @@ TEST(RigidBody, SettlesOnItsSpringsWhereTheStaticSolveIsIndeterminate) {
   std::string text = kOnSprings;
   text.replace(text.find("gravity: false"), std::string("gravity: false").size(), "gravity: true");
   text.replace(text.find("START"), 5, "u0: 0 m/s");
-  text.replace(text.find("rtol: 1e-9, atol: 1e-11}"), std::string("rtol: 1e-9, atol: 1e-11}").size(),
+  text.replace(text.find("rtol: 1e-9, atol: 1e-11}"),
+               std::string("rtol: 1e-9, atol: 1e-11}").size(),
                "rtol: 1e-9, atol: 1e-11, start: settle}");
   const auto run = testing::simulate_text(text);
   const double rest = -1000.0 * 9.80665 / 40000.0;

@@ -86,10 +86,14 @@ TEST_F(Subsystems, InstancesExpandWithQualifiedNamesAndTheirOwnParameters) {
   const Model model = load_model(write("two_corners.yaml", kTwoCorners));
   std::vector<std::string> names;
   for (const auto& instance : model.components) names.push_back(instance.name);
-  const std::vector<std::string> expected = {"front.ground", "front.suspension.spring",
-                                             "front.suspension.damper", "rear.ground",
-                                             "rear.suspension.spring", "rear.suspension.damper",
-                                             "front_mass", "rear_mass"};
+  const std::vector<std::string> expected = {"front.ground",
+                                             "front.suspension.spring",
+                                             "front.suspension.damper",
+                                             "rear.ground",
+                                             "rear.suspension.spring",
+                                             "rear.suspension.damper",
+                                             "front_mass",
+                                             "rear_mass"};
   EXPECT_EQ(names, expected);
   // The expanded model assembles and runs; the outputs resolve to the nested components.
   System system(model);
@@ -138,7 +142,8 @@ simulation: {t_end: 0.5 s, output_interval: 1 ms, rtol: 1e-9, atol: 1e-10}
   const double wd = wn * std::sqrt(1 - zeta * zeta);
   for (std::size_t i = 0; i < recorder.times.size(); i += 10) {
     const double t = recorder.times[i];
-    const double exact = 0.01 * std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
+    const double exact =
+        0.01 * std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta * wn / wd * std::sin(wd * t));
     EXPECT_NEAR(recorder.rows[i][0], exact, 1e-6) << t;
   }
 }
@@ -155,7 +160,9 @@ components:
 connections:
   - [suspension.top, mass.p]
 )"));
-  EXPECT_NE(message.find("parts/broken.yaml:4:51: component 'suspension.spring'"), std::string::npos) << message;
+  EXPECT_NE(message.find("parts/broken.yaml:4:51: component 'suspension.spring'"),
+            std::string::npos)
+      << message;
   EXPECT_NE(message.find("in subsystem 'suspension'"), std::string::npos) << message;
   EXPECT_NE(message.find("parent.yaml:3:3"), std::string::npos) << message;
 }
@@ -164,13 +171,15 @@ TEST_F(Subsystems, UnknownAndMissingParametersAreLocatedAtTheInstance) {
   std::string message = error_of(write("p1.yaml", R"(components:
   sd: {subsystem: parts/spring_damper.yaml, c: 10 N*s/m, stiffnes: 5 N/m}
 )"));
-  EXPECT_NE(message.find("p1.yaml:2:68: subsystem 'sd' has no parameter 'stiffnes' (parameters: k, c)"),
-            std::string::npos)
+  EXPECT_NE(
+      message.find("p1.yaml:2:68: subsystem 'sd' has no parameter 'stiffnes' (parameters: k, c)"),
+      std::string::npos)
       << message;
   message = error_of(write("p2.yaml", R"(components:
   sd: {subsystem: parts/spring_damper.yaml}
 )"));
-  EXPECT_NE(message.find("p2.yaml:2:3: subsystem 'sd' needs parameter 'c'"), std::string::npos) << message;
+  EXPECT_NE(message.find("p2.yaml:2:3: subsystem 'sd' needs parameter 'c'"), std::string::npos)
+      << message;
 }
 
 TEST_F(Subsystems, UnknownPortAndOutputOfASubsystem) {
@@ -181,7 +190,8 @@ connections:
   - [sd.middle, m.p]
 )"));
   EXPECT_NE(message.find("p3.yaml:5:6: subsystem 'sd'"), std::string::npos) << message;
-  EXPECT_NE(message.find("has no port 'middle' (ports: bottom, top)"), std::string::npos) << message;
+  EXPECT_NE(message.find("has no port 'middle' (ports: bottom, top)"), std::string::npos)
+      << message;
   message = error_of(write("p4.yaml", R"(components:
   sd: {subsystem: parts/spring_damper.yaml, c: 1 N*s/m}
 outputs: {f: sd.tension}
@@ -195,7 +205,8 @@ TEST_F(Subsystems, ASubsystemThatIncludesItselfIsAnError) {
 components:
   again: {subsystem: loop.yaml}
 )");
-  const std::string message = error_of(write("p5.yaml", "components:\n  x: {subsystem: parts/loop.yaml}\n"));
+  const std::string message =
+      error_of(write("p5.yaml", "components:\n  x: {subsystem: parts/loop.yaml}\n"));
   EXPECT_NE(message.find("includes itself"), std::string::npos) << message;
 }
 
@@ -218,7 +229,8 @@ TEST_F(Subsystems, SetOverridesASubsystemInstanceParameter) {
   const double wn = std::sqrt(k), zeta = c / (2.0 * wn), wd = wn * std::sqrt(1 - zeta * zeta);
   for (std::size_t i = 0; i < recorder.times.size(); ++i) {
     const double t = recorder.times[i];
-    EXPECT_NEAR(recorder.rows[i][2], 0.1 / wd * std::exp(-zeta * wn * t) * std::sin(wd * t), 1e-7) << t;
+    EXPECT_NEAR(recorder.rows[i][2], 0.1 / wd * std::exp(-zeta * wn * t) * std::sin(wd * t), 1e-7)
+        << t;
   }
 }
 

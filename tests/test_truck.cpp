@@ -1,10 +1,9 @@
 // The 22-DOF truck: statics, symmetry, steering; the tyre's lift-off.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "tests/simulation_run.hpp"
 
@@ -21,11 +20,13 @@ std::string truck_model(const std::string& instance_parameters, const std::strin
     text += fmt::format("  {0}: truck.{0}\n", name);
   }
   for (int k = 1; k <= 8; ++k) text += fmt::format("  tyre_force_{0}: truck.tyre_force_{0}\n", k);
-  return text + "simulation: {t_end: " + t_end + ", output_interval: 10 ms, rtol: 1e-6, start: settle}\n";
+  return text + "simulation: {t_end: " + t_end +
+         ", output_interval: 10 ms, rtol: 1e-6, start: settle}\n";
 }
 
 TEST(Truck, StaticWheelLoadsCarryTheWeightAndBalanceThePitch) {
-  const auto run = testing::simulate_text(truck_model(", road_kind: sine, speed: 20 m/s", "0.05 s"));
+  const auto run =
+      testing::simulate_text(truck_model(", road_kind: sine, speed: 20 m/s", "0.05 s"));
   // The sine road starts at zero height: at t0 the truck rests on level ground.
   const double axle_x[4] = {2.90, 1.17, -1.82, -3.20};
   double total = 0.0, moment = 0.0;
@@ -49,9 +50,10 @@ TEST(Truck, StraightDrivingOnASymmetricRoadStaysInTheVerticalPlane) {
   const auto run = testing::simulate_text(truck_model(", right_track_seed_offset: 0", "2 s"));
   for (const char* lateral : {"body_ay", "roll_acc", "yaw_acc"}) {
     const auto values = run.column(lateral);
-    EXPECT_LT(*std::max_element(values.begin(), values.end(), [](double a, double b) {
-      return std::fabs(a) < std::fabs(b);
-    }), 1e-6) << lateral;
+    EXPECT_LT(*std::max_element(values.begin(), values.end(),
+                                [](double a, double b) { return std::fabs(a) < std::fabs(b); }),
+              1e-6)
+        << lateral;
   }
 }
 
@@ -76,11 +78,12 @@ outputs: {force: tyre.force}
 simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
 )");
   const auto force = run.column("force");
-  const auto airborne = std::count_if(force.begin(), force.end(), [](double f) { return f == 0.0; });
-  EXPECT_GT(airborne, 50);                              // it left the road ...
-  EXPECT_GT(run.statistics.zero_crossing_events, 4);    // ... several times
+  const auto airborne =
+      std::count_if(force.begin(), force.end(), [](double f) { return f == 0.0; });
+  EXPECT_GT(airborne, 50);                            // it left the road ...
+  EXPECT_GT(run.statistics.zero_crossing_events, 4);  // ... several times
   EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // and landed
-  for (double f : force) EXPECT_GE(f, 0.0);             // never pulling on the road
+  for (double f : force) EXPECT_GE(f, 0.0);  // never pulling on the road
 }
 
 }  // namespace
@@ -103,7 +106,8 @@ TEST(Truck, WithoutDampingItConservesEnergy) {
   LoadOptions options;
   for (int k = 1; k <= 8; ++k) {
     options.overrides.emplace_back(fmt::format("truck.corner{}.damper.damping", k), "0 N*s/m");
-    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.tyre.rolling_resistance", k), "0");
+    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.tyre.rolling_resistance", k),
+                                   "0");
     options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
   }
   const auto run = testing::simulate_model(load_model_from_string(text, "energy.yaml", options));
@@ -121,7 +125,8 @@ TEST(Truck, WithoutDampingItConservesEnergy) {
   const int body_energy = run.output("truck.body.energy");
   double exchanged = 0.0;
   for (const auto& row : run.recorder.rows) {
-    exchanged = std::max(exchanged, std::fabs(row[body_energy] - run.recorder.rows[0][body_energy]));
+    exchanged =
+        std::max(exchanged, std::fabs(row[body_energy] - run.recorder.rows[0][body_energy]));
   }
   EXPECT_GT(exchanged, 1e3);  // it did swing: kJ moved between the body and the springs
   for (double value : total) EXPECT_NEAR(value, total.front(), 1e-5 * exchanged);

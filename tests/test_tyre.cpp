@@ -8,9 +8,12 @@
 namespace hpsim {
 namespace {
 
-const std::map<std::string, std::string> kTyre = {
-    {"stiffness", "848 kN/m"}, {"radius", "0.5 m"}, {"longitudinal_stiffness", "190 kN"},
-    {"cornering_stiffness", "199 kN/rad"}, {"rolling_resistance", "0"}, {"slip_velocity", "0.1 m/s"}};
+const std::map<std::string, std::string> kTyre = {{"stiffness", "848 kN/m"},
+                                                  {"radius", "0.5 m"},
+                                                  {"longitudinal_stiffness", "190 kN"},
+                                                  {"cornering_stiffness", "199 kN/rad"},
+                                                  {"rolling_resistance", "0"},
+                                                  {"slip_velocity", "0.1 m/s"}};
 
 // A tyre rolling at `speed` with slip ratio `kappa`, lateral velocity `lateral`, steer
 // `steer`, and 20 kN of load.
@@ -68,10 +71,10 @@ TEST(AntiRollBar, TwistLoadsTheSidesOppositely) {
   EXPECT_NEAR(bar.observable("force"), force, 1e-9);
   // Through contributions (rows in port order): the left pair in tension, the right in
   // compression, nothing left over.
-  EXPECT_NEAR(r[0], force, 1e-9);    // left_body
-  EXPECT_NEAR(r[1], -force, 1e-9);   // left_wheel
-  EXPECT_NEAR(r[2], -force, 1e-9);   // right_body
-  EXPECT_NEAR(r[3], force, 1e-9);    // right_wheel
+  EXPECT_NEAR(r[0], force, 1e-9);   // left_body
+  EXPECT_NEAR(r[1], -force, 1e-9);  // left_wheel
+  EXPECT_NEAR(r[2], -force, 1e-9);  // right_body
+  EXPECT_NEAR(r[3], force, 1e-9);   // right_wheel
 }
 
 }  // namespace

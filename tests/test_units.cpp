@@ -1,10 +1,10 @@
-#include "framework/units.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include "framework/units.hpp"
 
 namespace hpsim {
 namespace {
@@ -33,7 +33,7 @@ struct UnitCase {
   std::string text;       // "<number> <unit>"
   double number;          // the number as written
   std::string unit;       // the unit as written
-  double value_in_si;        // the whole quantity in SI
+  double value_in_si;     // the whole quantity in SI
   std::string dimension;  // Dimension::to_string of the SI result
 };
 
@@ -173,8 +173,9 @@ TEST(Units, AcceptsExpressionsWithoutReferences) {
 }
 
 TEST(Units, RejectsWrongDimensionNamingBothSides) {
-  const UnitError error = expect_unit_error([] { parse_value_as("5 m", "Pa"); },
-                                            {"'5 m' has dimension m but 'Pa' (kg*m^-1*s^-2) was expected"});
+  const UnitError error =
+      expect_unit_error([] { parse_value_as("5 m", "Pa"); },
+                        {"'5 m' has dimension m but 'Pa' (kg*m^-1*s^-2) was expected"});
   EXPECT_EQ(error.column(), 0u);
   expect_unit_error([] { parse_value_as("12 L/min", "bar"); }, {"'12 L/min'", "m^3*s^-1", "'bar'"});
   // Dimensionless units are still units: "90 deg" is not a pressure.
@@ -183,8 +184,8 @@ TEST(Units, RejectsWrongDimensionNamingBothSides) {
 }
 
 TEST(Units, RejectsUnknownUnitWithColumn) {
-  const UnitError error = expect_unit_error([] { parse_value_as("5 xyz", "m"); },
-                                            {"unknown unit 'xyz'"});
+  const UnitError error =
+      expect_unit_error([] { parse_value_as("5 xyz", "m"); }, {"unknown unit 'xyz'"});
   EXPECT_EQ(error.column(), 2u);
   EXPECT_EQ(expect_unit_error([] { parse_quantity("5 Nm"); }, {"unknown unit 'Nm'"}).column(), 2u);
   expect_unit_error([] { parse_value_as("5", "furlong"); }, {"unknown unit 'furlong'"});

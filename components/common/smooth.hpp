@@ -34,8 +34,7 @@ S smooth_unit_clamp(const S& x, double width) {
 // the corners rounded in between.
 template <class S>
 S smooth_symmetric_clamp(const S& x, double width) {
-  return x - smooth_ramp(x - 1.0 + 0.5 * width, width) +
-         smooth_ramp(-x - 1.0 + 0.5 * width, width);
+  return x - smooth_ramp(x - 1.0 + 0.5 * width, width) + smooth_ramp(-x - 1.0 + 0.5 * width, width);
 }
 
 }  // namespace hpsim

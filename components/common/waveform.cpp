@@ -12,8 +12,8 @@ Waveform::Waveform(Builder& builder, Kind kind, const std::string& unit, bool sm
   switch (kind) {
     case Kind::kSine:
       amplitude_ = builder.real("amplitude", unit, std::nullopt, Bounds::any(), "amplitude");
-      frequency_ = builder.real("frequency", "Hz", std::nullopt, Bounds::non_negative(),
-                                "frequency");
+      frequency_ =
+          builder.real("frequency", "Hz", std::nullopt, Bounds::non_negative(), "frequency");
       phase_ = builder.real("phase", "rad", 0.0, Bounds::any(), "phase at t = 0");
       offset_ = builder.real("offset", unit, 0.0, Bounds::any(), "value added to the sine");
       break;

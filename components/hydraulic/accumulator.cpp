@@ -33,8 +33,8 @@ class Accumulator final : public ComponentBase<Accumulator> {
                     "polytropic index (1: isothermal, 1.4: adiabatic)");
     dead_volume_ = b.real("dead_volume", "m^3", 1e-6, Bounds::positive(),
                           "liquid volume of the port and fittings");
-    const double p0 = b.real("p0", "Pa", precharge_, Bounds::positive(),
-                             "initial pressure (absolute)");
+    const double p0 =
+        b.real("p0", "Pa", precharge_, Bounds::positive(), "initial pressure (absolute)");
     port_ = b.port("a", Domain::kHydraulic, "liquid port");
     b.uses_across_derivative(port_);
     b.across_start(port_, p0);

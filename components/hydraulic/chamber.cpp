@@ -18,9 +18,10 @@ class Chamber final : public ComponentBase<Chamber> {
 
   explicit Chamber(Builder& b) : fluid_(b) {
     volume_ = b.real("volume", "m^3", std::nullopt, Bounds::positive(), "chamber volume");
-    const double p0 = b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(),
-                             "initial pressure (absolute)");
-    const long long ports = b.integer("ports", 1, Bounds::closed(1, 8), "number of ports (a, b, ...)");
+    const double p0 =
+        b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(), "initial pressure (absolute)");
+    const long long ports =
+        b.integer("ports", 1, Bounds::closed(1, 8), "number of ports (a, b, ...)");
     for (long long i = 0; i < ports; ++i) {
       const PortId port = b.port(std::string(1, static_cast<char>('a' + i)), Domain::kHydraulic,
                                  "fluid connection");

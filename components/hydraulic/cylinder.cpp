@@ -32,11 +32,11 @@ class Cylinder final : public ComponentBase<Cylinder> {
   explicit Cylinder(Builder& b) : fluid_(b) {
     const double piston = b.real("piston_diameter", "m", std::nullopt, Bounds::positive(),
                                  "piston (bore) diameter D");
-    const double rod = b.real("rod_diameter", "m", std::nullopt, Bounds::positive(),
-                              "rod diameter d");
+    const double rod =
+        b.real("rod_diameter", "m", std::nullopt, Bounds::positive(), "rod diameter d");
     b.require(rod < piston, "rod_diameter", "rod diameter must be smaller than the piston's");
-    const bool through_rod = b.boolean("through_rod", false,
-                                       "rod on both sides: both chambers are annuli");
+    const bool through_rod =
+        b.boolean("through_rod", false, "rod on both sides: both chambers are annuli");
     annulus_area_ = std::numbers::pi / 4.0 * (piston * piston - rod * rod);
     piston_area_ = through_rod ? annulus_area_ : std::numbers::pi / 4.0 * piston * piston;
     stroke_ = b.real("stroke", "m", std::nullopt, Bounds::positive(), "full stroke L");
@@ -49,12 +49,12 @@ class Cylinder final : public ComponentBase<Cylinder> {
                              "initial pressure of both chambers (absolute)");
     viscous_friction_ = b.real("viscous_friction", "N*s/m", 0.0, Bounds::non_negative(),
                                "seal friction per unit velocity");
-    coulomb_friction_ = b.real("coulomb_friction", "N", 0.0, Bounds::non_negative(),
-                               "seal Coulomb friction");
+    coulomb_friction_ =
+        b.real("coulomb_friction", "N", 0.0, Bounds::non_negative(), "seal Coulomb friction");
     stiction_velocity_ = b.real("friction_velocity", "m/s", 1e-3, Bounds::positive(),
                                 "velocity over which Coulomb friction builds up");
-    stop_stiffness_ = b.real("stop_stiffness", "N/m", 1e8, Bounds::non_negative(),
-                             "end-stop contact stiffness");
+    stop_stiffness_ =
+        b.real("stop_stiffness", "N/m", 1e8, Bounds::non_negative(), "end-stop contact stiffness");
     stop_damping_ = b.real("stop_damping", "s/m", 0.5, Bounds::non_negative(),
                            "end-stop Hunt-Crossley damping coefficient");
     rod_ = b.port("rod", Domain::kTranslational, "rod end (moves +z when extending)");
@@ -95,8 +95,8 @@ class Cylinder final : public ComponentBase<Cylinder> {
                                                     volume_c, S(piston_area_ * z_rate)));
     const S hydraulic = p_r * annulus_area_ - p_c * piston_area_ +
                         kAtmosphericPressure * (piston_area_ - annulus_area_);
-    const S friction = viscous_friction_ * z_rate +
-                       coulomb_friction_ * tanh(z_rate / stiction_velocity_);
+    const S friction =
+        viscous_friction_ * z_rate + coulomb_friction_ * tanh(z_rate / stiction_velocity_);
     const S stops = stop_force(z - 0.5 * stroke_, z_rate) - stop_force(-z - 0.5 * stroke_, -z_rate);
     const S tension = hydraulic + friction + stops;
     apply_tension(x, body_, rod_, tension);

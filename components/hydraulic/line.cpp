@@ -21,14 +21,15 @@ class Line final : public ComponentBase<Line> {
       "Fluid inertia is neglected (lines short against the wavelengths of interest).";
 
   explicit Line(Builder& b) : fluid_(b) {
-    const double diameter = b.real("diameter", "m", std::nullopt, Bounds::positive(), "inner diameter");
+    const double diameter =
+        b.real("diameter", "m", std::nullopt, Bounds::positive(), "inner diameter");
     const double length = b.real("length", "m", std::nullopt, Bounds::positive(), "length");
     const double friction = b.real("friction_factor", "1", 0.03, Bounds::positive(),
                                    "Darcy friction factor of the turbulent part");
-    const double viscosity = b.fluid_real("viscosity", "viscosity", "m^2/s", Bounds::positive(),
-                                          "kinematic viscosity");
-    const double p0 = b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(),
-                             "initial pressure (absolute)");
+    const double viscosity =
+        b.fluid_real("viscosity", "viscosity", "m^2/s", Bounds::positive(), "kinematic viscosity");
+    const double p0 =
+        b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(), "initial pressure (absolute)");
     const double area = std::numbers::pi / 4.0 * diameter * diameter;
     const double half = 0.5 * length;
     volume_ = area * length;

@@ -24,8 +24,8 @@ class Orifice final : public ComponentBase<Orifice> {
     cq_max_ = b.real("cq_max", "1", 0.7, Bounds::open_closed(0.0, 1.0),
                      "discharge coefficient at high flow number");
     lambda_crit_ = b.real("lambda_crit", "1", 1000.0, Bounds::positive(), "critical flow number");
-    viscosity_ = b.fluid_real("viscosity", "viscosity", "m^2/s", Bounds::positive(),
-                              "kinematic viscosity");
+    viscosity_ =
+        b.fluid_real("viscosity", "viscosity", "m^2/s", Bounds::positive(), "kinematic viscosity");
     a_ = b.port("a", Domain::kHydraulic, "inlet (positive flow leaves a)");
     b_ = b.port("b", Domain::kHydraulic, "outlet");
     flow_ = b.observable("flow", "m^3/s", "flow from a to b (at reference density)");
@@ -46,7 +46,8 @@ class Orifice final : public ComponentBase<Orifice> {
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
     if (x.observing()) {
-      x.observe(flow_number_, diameter_ / viscosity_ * std::sqrt(2.0 * std::fabs(value_of(dp)) / value_of(density)));
+      x.observe(flow_number_, diameter_ / viscosity_ *
+                                  std::sqrt(2.0 * std::fabs(value_of(dp)) / value_of(density)));
     }
   }
 

@@ -22,9 +22,10 @@ class ServoValve final : public ComponentBase<ServoValve> {
       "  sat(): clamp to [-1, 1], corners rounded over 0.01; fully open for |x| >= 1.005";
 
   explicit ServoValve(Builder& b) : fluid_(b) {
-    natural_frequency_ = b.real("natural_frequency", "rad/s", 100.0,
-                                Bounds::positive(), "spool natural frequency wn");
-    damping_ratio_ = b.real("damping_ratio", "1", 0.8, Bounds::positive(), "spool damping ratio zeta");
+    natural_frequency_ = b.real("natural_frequency", "rad/s", 100.0, Bounds::positive(),
+                                "spool natural frequency wn");
+    damping_ratio_ =
+        b.real("damping_ratio", "1", 0.8, Bounds::positive(), "spool damping ratio zeta");
     max_area_ = b.real("max_area", "m^2", std::nullopt, Bounds::positive(),
                        "flow area of one edge at full opening");
     cq_ = b.real("cq", "1", 0.67, Bounds::open_closed(0.0, 1.0), "discharge coefficient");
@@ -59,11 +60,11 @@ class ServoValve final : public ComponentBase<ServoValve> {
     const S& position = x.value(position_);
     const S& speed = x.value(speed_);
     const double wn = natural_frequency_;
-    const S command =
-        kCommandLimit * smooth_symmetric_clamp(S(x.signal(command_)) / kCommandLimit, kSaturationWidth);
+    const S command = kCommandLimit * smooth_symmetric_clamp(S(x.signal(command_)) / kCommandLimit,
+                                                             kSaturationWidth);
     x.set_residual(position_, x.derivative(position_) - speed);
-    x.set_residual(speed_, x.derivative(speed_) -
-                               (wn * wn * (command - position) - 2.0 * damping_ratio_ * wn * speed));
+    x.set_residual(speed_, x.derivative(speed_) - (wn * wn * (command - position) -
+                                                   2.0 * damping_ratio_ * wn * speed));
     S seen = position;
     if (hysteresis_ > 0.0) {
       const S& played = x.value(played_);

@@ -17,7 +17,8 @@ class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
   explicit TurbulentOrifice(Builder& b) {
     const double diameter =
         b.real("diameter", "m", std::nullopt, Bounds::positive(), "orifice diameter");
-    const double cq = b.real("cq", "1", 0.7, Bounds::open_closed(0.0, 1.0), "discharge coefficient");
+    const double cq =
+        b.real("cq", "1", 0.7, Bounds::open_closed(0.0, 1.0), "discharge coefficient");
     cq_area_ = cq * std::numbers::pi / 4.0 * diameter * diameter;
     density_ = b.fluid_real("density", "density", "kg/m^3", Bounds::positive(), "fluid density");
     transition_pressure_ = b.real("transition_pressure", "Pa", 1e3, Bounds::positive(),

@@ -21,8 +21,8 @@ class Volume final : public ComponentBase<Volume> {
                               "density at atmospheric pressure")),
         port_(b.port("a", Domain::kHydraulic, "fluid connection")),
         mass_(b.observable("mass", "kg", "stored fluid mass")) {
-    const double p0 = b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(),
-                             "initial pressure (absolute)");
+    const double p0 =
+        b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(), "initial pressure (absolute)");
     b.uses_across_derivative(port_);
     b.across_start(port_, p0);
     b.across_nominal(port_, std::max(p0, 1e5));

@@ -16,8 +16,8 @@ class LinearDamper final : public ComponentBase<LinearDamper<Axis>> {
                           "  T = c (w_b - w_a)       torque: resists the relative speed";
 
   explicit LinearDamper(Builder& b) {
-    damping_ = b.real("damping", Axis::kDampingUnit, std::nullopt, Bounds::non_negative(),
-                      "damping c");
+    damping_ =
+        b.real("damping", Axis::kDampingUnit, std::nullopt, Bounds::non_negative(), "damping c");
     a_ = b.port("a", Axis::kDomain, "flange a");
     b_ = b.port("b", Axis::kDomain, "flange b");
     effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "tension");

@@ -19,7 +19,8 @@ class Fixed final : public ComponentBase<Fixed<Axis>> {
     b.imposes_across(port_);
     reaction_ = b.algebraic("f", Axis::kEffortUnit, 0.0, Axis::kEffortNominal,
                             "reaction from the net on the support");
-    effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "reaction from the net on the support");
+    effort_ =
+        b.observable(Axis::kEffort, Axis::kEffortUnit, "reaction from the net on the support");
   }
 
   template <class S>

@@ -17,8 +17,8 @@ class PrescribedMotion final : public ComponentBase<PrescribedMotion> {
       "  force: unknown force from the net on the actuator";
 
   explicit PrescribedMotion(Builder& b) {
-    const std::string kind = b.choice("kind", {"sine", "step", "table"}, std::nullopt,
-                                      "shape of the motion");
+    const std::string kind =
+        b.choice("kind", {"sine", "step", "table"}, std::nullopt, "shape of the motion");
     const Waveform::Kind waveform_kind = kind == "sine"   ? Waveform::Kind::kSine
                                          : kind == "step" ? Waveform::Kind::kStep
                                                           : Waveform::Kind::kTable;

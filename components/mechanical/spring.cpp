@@ -11,18 +11,20 @@ template <class Axis>
 class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
  public:
   static constexpr const char* kDescription =
-      Axis::kHasGravity ? "Linear spring between flanges a and b.\n"
-                          "  ds/dt = v_b - v_a       s: extension from the free length\n"
-                          "  T = k s + f0            tension: pulls a and b together when positive\n"
-                          "  travel = s - s(t0): deflection since the start (after any static solve)"
-                        : "Linear torsion spring between flanges a and b.\n"
-                          "  d(angle)/dt = w_b - w_a  angle: twist from the free position\n"
-                          "  T = k angle + f0          torque: turns a and b together when positive";
+      Axis::kHasGravity
+          ? "Linear spring between flanges a and b.\n"
+            "  ds/dt = v_b - v_a       s: extension from the free length\n"
+            "  T = k s + f0            tension: pulls a and b together when positive\n"
+            "  travel = s - s(t0): deflection since the start (after any static solve)"
+          : "Linear torsion spring between flanges a and b.\n"
+            "  d(angle)/dt = w_b - w_a  angle: twist from the free position\n"
+            "  T = k angle + f0          torque: turns a and b together when positive";
 
   explicit LinearSpring(Builder& b) {
     stiffness_ = b.real("stiffness", Axis::kStiffnessUnit, std::nullopt, Bounds::non_negative(),
                         "stiffness k");
-    preload_ = b.real("preload", Axis::kEffortUnit, 0.0, Bounds::any(), "tension f0 at zero deflection");
+    preload_ =
+        b.real("preload", Axis::kEffortUnit, 0.0, Bounds::any(), "tension f0 at zero deflection");
     const double s0 = b.real(std::string(Axis::kDeflection) + "0", Axis::kPositionUnit, 0.0,
                              Bounds::any(), "initial deflection");
     a_ = b.port("a", Axis::kDomain, "flange a");

@@ -16,8 +16,9 @@ class SampleHold final : public ComponentBase<SampleHold> {
     b.sample_period(period, offset);
     input_ = b.signal_input("u", "input");
     output_ = b.signal_output("y", "held value");
-    held_ = b.mode("held", b.real("initial", "1", 0.0, Bounds::any(), "output before the first sample"),
-                   "held value");
+    held_ =
+        b.mode("held", b.real("initial", "1", 0.0, Bounds::any(), "output before the first sample"),
+               "held value");
   }
 
   template <class S>

@@ -16,8 +16,10 @@ class AntiRollBar final : public ComponentBase<AntiRollBar> {
       "  F = k_ar twist / track: tension +F between body and wheel on the left, -F on the right";
 
   explicit AntiRollBar(Builder& b) {
-    stiffness_ = b.real("stiffness", "N*m/rad", std::nullopt, Bounds::non_negative(), "torsional stiffness k_ar");
-    track_ = b.real("track", "m", std::nullopt, Bounds::positive(), "distance between the two links (2d)");
+    stiffness_ = b.real("stiffness", "N*m/rad", std::nullopt, Bounds::non_negative(),
+                        "torsional stiffness k_ar");
+    track_ = b.real("track", "m", std::nullopt, Bounds::positive(),
+                    "distance between the two links (2d)");
     left_body_ = b.port("left_body", Domain::kTranslational, "body side, left");
     left_wheel_ = b.port("left_wheel", Domain::kTranslational, "wheel side, left");
     right_body_ = b.port("right_body", Domain::kTranslational, "body side, right");

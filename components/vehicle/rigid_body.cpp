@@ -1,9 +1,9 @@
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "framework/registry.hpp"
 
@@ -49,17 +49,16 @@ class RigidBody final : public ComponentBase<RigidBody> {
         b.real("u0", "m/s", 0.0, Bounds::any(), "initial forward speed"),
         b.real("v0", "m/s", 0.0, Bounds::any(), "initial lateral velocity"),
         b.real("w0", "m/s", 0.0, Bounds::any(), "initial vertical velocity")};
-    const double start_rate[3] = {
-        b.real("p0", "rad/s", 0.0, Bounds::any(), "initial roll rate"),
-        b.real("q0", "rad/s", 0.0, Bounds::any(), "initial pitch rate"),
-        b.real("r0", "rad/s", 0.0, Bounds::any(), "initial yaw rate")};
+    const double start_rate[3] = {b.real("p0", "rad/s", 0.0, Bounds::any(), "initial roll rate"),
+                                  b.real("q0", "rad/s", 0.0, Bounds::any(), "initial pitch rate"),
+                                  b.real("r0", "rad/s", 0.0, Bounds::any(), "initial yaw rate")};
     const double z0 = b.real("z0", "m", 0.0, Bounds::any(), "initial height of the CG");
     const std::vector<double> xs = b.real_list("points_x", "m", std::nullopt, Bounds::any(),
                                                "attachment x coordinates (from the CG)");
-    const std::vector<double> ys = b.real_list("points_y", "m", std::nullopt, Bounds::any(),
-                                               "attachment y coordinates");
-    const std::vector<double> zs = b.real_list("points_z", "m", std::nullopt, Bounds::any(),
-                                               "attachment z coordinates");
+    const std::vector<double> ys =
+        b.real_list("points_y", "m", std::nullopt, Bounds::any(), "attachment y coordinates");
+    const std::vector<double> zs =
+        b.real_list("points_z", "m", std::nullopt, Bounds::any(), "attachment z coordinates");
     b.require(xs.size() == ys.size() && ys.size() == zs.size() && !xs.empty(), "points_z",
               "points_x, points_y and points_z must be non-empty lists of equal length");
     const char* names[3] = {"u", "v", "w"};
@@ -69,14 +68,17 @@ class RigidBody final : public ComponentBase<RigidBody> {
     }
     const char* rates[3] = {"p", "q", "r"};
     for (int i = 0; i < 3; ++i) {
-      rate_[i] = b.differential(rates[i], "rad/s", start_rate[i], 0.1, "body-axis angular velocity");
+      rate_[i] =
+          b.differential(rates[i], "rad/s", start_rate[i], 0.1, "body-axis angular velocity");
       b.kinetic(rate_[i]);
     }
     const char* angles[3] = {"roll", "pitch", "yaw"};
-    for (int i = 0; i < 3; ++i) angle_[i] = b.differential(angles[i], "rad", 0.0, 0.01, "Euler angle");
+    for (int i = 0; i < 3; ++i)
+      angle_[i] = b.differential(angles[i], "rad", 0.0, 0.01, "Euler angle");
     const char* positions[3] = {"X", "Y", "Z"};
     for (int i = 0; i < 3; ++i) {
-      position_[i] = b.differential(positions[i], "m", i == 2 ? z0 : 0.0, 0.1, "CG position (world)");
+      position_[i] =
+          b.differential(positions[i], "m", i == 2 ? z0 : 0.0, 0.1, "CG position (world)");
     }
     for (std::size_t k = 0; k < xs.size(); ++k) {
       Point point;
@@ -94,11 +96,13 @@ class RigidBody final : public ComponentBase<RigidBody> {
     }
     const char* accelerations[3] = {"ax", "ay", "az"};
     for (int i = 0; i < 3; ++i) {
-      acceleration_[i] = b.observable(accelerations[i], "m/s^2", "inertial acceleration, body axes");
+      acceleration_[i] =
+          b.observable(accelerations[i], "m/s^2", "inertial acceleration, body axes");
     }
     const char* angular[3] = {"roll_acc", "pitch_acc", "yaw_acc"};
     for (int i = 0; i < 3; ++i) {
-      angular_acceleration_[i] = b.observable(angular[i], "rad/s^2", "body-axis angular acceleration");
+      angular_acceleration_[i] =
+          b.observable(angular[i], "rad/s^2", "body-axis angular acceleration");
     }
     energy_ = b.observable("energy", "J", "kinetic + potential energy");
   }

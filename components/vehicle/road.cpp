@@ -35,14 +35,16 @@ class Road final : public ComponentBase<Road> {
     const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},
                                       "random_steps", "profile kind");
     delay_ = b.real("delay", "s", 0.0, Bounds::any(), "time delay (axle distance / speed)");
-    const auto seed = static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
+    const auto seed =
+        static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
     output_ = b.signal_output("y", "road height [m]");
     // Every kind's parameters are declared whatever the kind, so a netlist can switch
     // kinds with one `--set road.kind=...` and keep the others' values.
     declare_random_steps(b, seed, kind == "random_steps");
     declare_iso8608(b, seed, kind == "iso8608", kind == "filtered_noise");
     const double amplitude = b.real("amplitude", "m", 0.01, Bounds::any(), "sine amplitude");
-    const double frequency = b.real("frequency", "Hz", 1.0, Bounds::non_negative(), "sine frequency");
+    const double frequency =
+        b.real("frequency", "Hz", 1.0, Bounds::non_negative(), "sine frequency");
     const double phase = b.real("phase", "rad", 0.0, Bounds::any(), "sine phase");
     if (kind == "sine") {
       kind_ = Kind::kSine;
@@ -83,7 +85,8 @@ class Road final : public ComponentBase<Road> {
     period_ = b.real("period", "s", 0.1, Bounds::positive(), "time between steps");
     // A delayed road steps later: the delay shifts the steps' times.
     first_step_ = b.real("first_step", "s", period_, Bounds::non_negative(),
-                         "time of the first step (flat before it)") + delay_;
+                         "time of the first step (flat before it)") +
+                  delay_;
     b.require(first_step_ >= 0.0, "delay", "the first step would come before t = 0");
     rise_time_ = b.real("rise_time", "s", 0.0, Bounds::non_negative(), "duration of each rise");
     b.require(rise_time_ < period_, "rise_time", "rise_time must be shorter than the period");
@@ -108,10 +111,13 @@ class Road final : public ComponentBase<Road> {
     while (road_class != kClasses[class_index]) ++class_index;
     const double gd0 = 16e-6 * std::pow(4.0, class_index);
     const double speed = b.real("speed", "m/s", 20.0, Bounds::positive(), "vehicle speed V");
-    const double n_min = b.real("n_min", "1/m", 0.011, Bounds::positive(), "lowest spatial frequency");
-    const double n_max = b.real("n_max", "1/m", 2.83, Bounds::positive(), "highest spatial frequency");
+    const double n_min =
+        b.real("n_min", "1/m", 0.011, Bounds::positive(), "lowest spatial frequency");
+    const double n_max =
+        b.real("n_max", "1/m", 2.83, Bounds::positive(), "highest spatial frequency");
     b.require(n_max > n_min, "n_max", "n_max must be above n_min");
-    const long long harmonics = b.integer("harmonics", 200, Bounds::closed(1, 100000), "number of harmonics");
+    const long long harmonics =
+        b.integer("harmonics", 200, Bounds::closed(1, 100000), "number of harmonics");
     const double cutoff = b.real("n00", "1/m", 0.011, Bounds::positive(),
                                  "filtered noise: cut-off spatial frequency n00");
     const double noise_period = b.real("noise_period", "s", 0.01, Bounds::positive(),
@@ -145,8 +151,9 @@ class Road final : public ComponentBase<Road> {
     }
     double sum = 0.0;
     for (std::size_t i = 0; i < amplitude_.size(); ++i) {
-      sum += amplitude_[i] * (kind_ == Kind::kSine ? std::sin(omega_[i] * (x.time() - delay_) + phase_[i])
-                                                   : std::cos(omega_[i] * (x.time() - delay_) + phase_[i]));
+      sum += amplitude_[i] * (kind_ == Kind::kSine
+                                  ? std::sin(omega_[i] * (x.time() - delay_) + phase_[i])
+                                  : std::cos(omega_[i] * (x.time() - delay_) + phase_[i]));
     }
     return sum;
   }
@@ -161,7 +168,8 @@ class Road final : public ComponentBase<Road> {
     const auto sample = static_cast<std::size_t>(t / noise_period_);
     while (noise_heights_.size() <= sample) {
       const std::size_t k = noise_heights_.size();
-      noise_heights_.push_back(k == 0 ? 0.0 : noise_response(k - 1, noise_heights_.back(), noise_period_));
+      noise_heights_.push_back(
+          k == 0 ? 0.0 : noise_response(k - 1, noise_heights_.back(), noise_period_));
     }
     return noise_response(sample, noise_heights_[sample],
                           t - static_cast<double>(sample) * noise_period_);

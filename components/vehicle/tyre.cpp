@@ -30,8 +30,8 @@ class Tyre final : public ComponentBase<Tyre> {
 
   explicit Tyre(Builder& b) : contact_(b) {
     radius_ = b.real("radius", "m", std::nullopt, Bounds::positive(), "effective rolling radius");
-    longitudinal_stiffness_ = b.real("longitudinal_stiffness", "N", std::nullopt, Bounds::positive(),
-                                     "Cx: force per unit slip ratio");
+    longitudinal_stiffness_ = b.real("longitudinal_stiffness", "N", std::nullopt,
+                                     Bounds::positive(), "Cx: force per unit slip ratio");
     cornering_stiffness_ = b.real("cornering_stiffness", "N/rad", std::nullopt, Bounds::positive(),
                                   "C_alpha: force per unit slip angle");
     dugoff_ = b.choice("model", {"linear", "dugoff"}, "dugoff", "slip force law") == "dugoff";
@@ -65,7 +65,8 @@ class Tyre final : public ComponentBase<Tyre> {
     const S kappa = (x.across(spin_) * radius_ - contact_x) / speed;
     const S tan_alpha = contact_y / speed;
     S longitudinal = longitudinal_stiffness_ * kappa;
-    S lateral = dugoff_ ? -cornering_stiffness_ * tan_alpha : -cornering_stiffness_ * atan(tan_alpha);
+    S lateral =
+        dugoff_ ? -cornering_stiffness_ * tan_alpha : -cornering_stiffness_ * atan(tan_alpha);
     if (dugoff_) {
       // A tyre pulled off the road (negative load while the contact law still holds)
       // has no grip.

@@ -38,9 +38,8 @@ class VerticalContact {
   // The vertical load; stamps it on the hub and writes the contact's state equations.
   template <class S>
   S apply(Equations<S>& x) const {
-    const S load = x.mode(contact_) > 0.5
-                       ? stiffness_ * compression(x) - damping_ * x.across(hub_)
-                       : S(0.0);
+    const S load =
+        x.mode(contact_) > 0.5 ? stiffness_ * compression(x) - damping_ * x.across(hub_) : S(0.0);
     x.add_through(hub_, -load);
     x.set_residual(hub_position_, x.derivative(hub_position_) - x.across(hub_));
     x.set_residual(static_compression_, x.derivative(static_compression_));

@@ -1,13 +1,13 @@
 // A direct-acting pressure-relief valve: a poppet on a spring, pushed open by the inlet
 // pressure, with its own dynamics. Written against the installed hpsim, loaded as a
 // plugin.
+#include <numbers>
+
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
-
-#include <numbers>
 
 namespace relief {
 
@@ -27,7 +27,8 @@ class ReliefValve final : public ComponentBase<ReliefValve> {
       "  contacts: the seat at x = 0 and the stop at x = x_max push back stiffly";
 
   explicit ReliefValve(Builder& b) : fluid_(b) {
-    const double seat = b.real("seat_diameter", "m", std::nullopt, Bounds::positive(), "seat diameter");
+    const double seat =
+        b.real("seat_diameter", "m", std::nullopt, Bounds::positive(), "seat diameter");
     seat_area_ = std::numbers::pi / 4.0 * seat * seat;
     seat_perimeter_ = std::numbers::pi * seat;
     const double cracking = b.real("cracking_pressure", "Pa", std::nullopt, Bounds::positive(),
@@ -54,14 +55,15 @@ class ReliefValve final : public ComponentBase<ReliefValve> {
     const S dp = x.across(inlet_) - x.across(outlet_);
     const S contacts = kContactStiffness * (smooth_ramp(S(-lift), kContactWidth) -
                                             smooth_ramp(S(lift - max_lift_), kContactWidth));
-    const S net_force = dp * seat_area_ - stiffness_ * lift - preload_ - damping_ * speed + contacts;
+    const S net_force =
+        dp * seat_area_ - stiffness_ * lift - preload_ - damping_ * speed + contacts;
     x.set_residual(speed_, mass_ * x.derivative(speed_) - net_force);
     x.set_residual(lift_, x.derivative(lift_) - speed);
     const S area = seat_perimeter_ * smooth_ramp(lift, kContactWidth);
     const S density_ratio = fluid_.density_ratio(0.5 * (x.across(inlet_) + x.across(outlet_)));
-    const S q = density_ratio * regularized_turbulent_flow(
-                                    dp, S(discharge_ * area),
-                                    S(fluid_.reference_density() * density_ratio), 1e3);
+    const S q = density_ratio *
+                regularized_turbulent_flow(dp, S(discharge_ * area),
+                                           S(fluid_.reference_density() * density_ratio), 1e3);
     x.add_through(inlet_, q);
     x.add_through(outlet_, -q);
     x.observe(flow_, q);

@@ -1,13 +1,14 @@
 // Tests of the relief valve: its Jacobian, and its steady states against hand results.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
 #include "framework/netlist.hpp"
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/testing.hpp"
 #include "solvers/simulator.hpp"
-
-#include <cmath>
-#include <numbers>
 
 namespace {
 
@@ -21,9 +22,9 @@ TEST(ReliefValve, JacobianMatchesFiniteDifferences) {
   const int lift = valve.variable_slot("x");
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     valve.randomize(seed);
-    valve.y[inlet] = 80e5 + 2e5 * seed;           // from closed to wide open
+    valve.y[inlet] = 80e5 + 2e5 * seed;  // from closed to wide open
     valve.y[outlet] = 1e5;
-    valve.y[lift] = -1e-4 + 1.6e-4 * seed;        // seated, lifting, on the stop
+    valve.y[lift] = -1e-4 + 1.6e-4 * seed;  // seated, lifting, on the stop
     EXPECT_LT(valve.jacobian_error(), 1e-5) << "seed " << seed;
   }
 }
@@ -32,7 +33,8 @@ TEST(ReliefValve, JacobianMatchesFiniteDifferences) {
 std::pair<double, double> steady_state(const std::string& inlet) {
   const std::string netlist = R"(
 components:
-  supply: {type: hydraulic.pressure_source, pressure: )" + inlet + R"(}
+  supply: {type: hydraulic.pressure_source, pressure: )" +
+                              inlet + R"(}
   relief: {type: hydraulic.relief_valve, seat_diameter: 6 mm, cracking_pressure: 100 bar,
            spring_stiffness: 20 kN/m}
   tank: {type: hydraulic.tank}

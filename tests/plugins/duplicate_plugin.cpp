@@ -7,7 +7,9 @@ namespace plugintest {
 class FakeOrifice final : public hpsim::ComponentBase<FakeOrifice> {
  public:
   static constexpr const char* kDescription = "Test plugin: clashes with a built-in type.";
-  explicit FakeOrifice(hpsim::Builder& b) { port_ = b.port("a", hpsim::Domain::kHydraulic, "port"); }
+  explicit FakeOrifice(hpsim::Builder& b) {
+    port_ = b.port("a", hpsim::Domain::kHydraulic, "port");
+  }
   template <class S>
   void residual(hpsim::Equations<S>& x) const {
     x.add_through(port_, S(0.0));
