@@ -18,6 +18,7 @@
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
+#include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
 
 namespace {
@@ -144,6 +145,38 @@ int command_plot(const std::vector<std::string>& arguments) {
   return 2;
 }
 
+int command_linearize(const std::string& model_path, const LoadOptions& options,
+                      double max_frequency) {
+  const hpsim::Model model = hpsim::load_model(model_path, options);
+  hpsim::System system(model);
+  std::vector<double> y, yp;
+  hpsim::start_state(system, model.settings, y, yp);
+  const std::vector<hpsim::Mode> modes = hpsim::linear_modes(system, model.settings.t_start, y, yp);
+  std::cout << fmt::format("{}: modes about the start state (t = {:g} s){}\n", model.name,
+                           model.settings.t_start,
+                           max_frequency > 0 ? fmt::format(", up to {:g} Hz", max_frequency) : "");
+  // Free rigid-body motions (travel, heading) and integrators have eigenvalues that are
+  // zero up to round-off in the Jacobian; listing them would only add noise.
+  const double slowest_listed = 1e-3;
+  std::cout << fmt::format(
+      "(eigenvalues below {:g} 1/s, free motions and integrators, not listed)\n", slowest_listed);
+  std::cout << "| frequency [Hz] | damping ratio | eigenvalue [1/s] | moves most |\n"
+               "|---:|---:|---|---|\n";
+  for (const hpsim::Mode& mode : modes) {
+    if (max_frequency > 0 && mode.frequency > max_frequency) continue;
+    if (std::abs(mode.eigenvalue) < slowest_listed) continue;
+    std::string moves;
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, mode.participation.size()); ++k) {
+      const auto& [name, weight] = mode.participation[k];
+      moves += fmt::format("{}{} ({:.2f})", moves.empty() ? "" : "; ", name, weight);
+    }
+    std::cout << fmt::format("| {:.4g} | {:.4g} | {:.4g}{:+.4g}i | {} |\n", mode.frequency,
+                             mode.damping_ratio, mode.eigenvalue.real(), mode.eigenvalue.imag(),
+                             moves);
+  }
+  return 0;
+}
+
 int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
@@ -254,6 +287,16 @@ int main(int argc, char** argv) {
   merge->add_option("directories", merge_directories, "results folders of the shards")->required();
   merge->add_option("-o,--output", merge_output, "where summary.csv and summary.md go")->required();
 
+  double max_frequency = 0.0;
+  CLI::App* linearize = app.add_subcommand("linearize", "modes of the model about its start state");
+  linearize->add_option("model", model_path, "netlist file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  linearize->add_option("--set", settings,
+                        "override a parameter: name=value or component.param=value");
+  linearize->add_option("--max-frequency", max_frequency, "list modes up to this frequency [Hz]");
+  add_plugin_option(linearize);
+
   std::vector<std::string> plot_arguments;
   CLI::App* plot = app.add_subcommand(
       "plot", "figures (PNG/SVG): time, spectrum, loop, bars; see `hpsim plot --help`");
@@ -262,7 +305,8 @@ int main(int argc, char** argv) {
 
   // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
   const auto is_command = [&](const std::string& word) {
-    for (const CLI::App* command : {run, check, list, describe, loop, batch, merge, plot}) {
+    for (const CLI::App* command :
+         {run, check, list, describe, loop, batch, merge, plot, linearize}) {
       if (command->check_name(word)) return true;
     }
     return false;
@@ -270,7 +314,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::cerr << fmt::format(
         "hpsim: error: unknown command '{}' (commands: run, check, list, "
-        "describe, loop, batch, merge, plot; see --help)\n",
+        "describe, loop, batch, merge, plot, linearize; see --help)\n",
         argv[1]);
     return 2;
   }
@@ -312,6 +356,8 @@ int main(int argc, char** argv) {
       }
       return hpsim::cli::run_batch(batch_options);
     }
+    if (linearize->parsed())
+      return command_linearize(model_path, make_options(settings, ""), max_frequency);
     if (merge->parsed()) return hpsim::cli::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,

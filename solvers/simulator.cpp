@@ -196,6 +196,20 @@ class Integrator {
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
 
+  // The consistent state at t_start after any static solve or settling.
+  void start_state(std::vector<double>& y, std::vector<double>& yp) {
+    const double t0 = settings_.t_start;
+    if (settings_.start_settled) settle(t0);
+    make_consistent(t0 + settings_.output_interval);
+    if (system_.initialize_modes(t0, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
+      restart(t0, t0 + settings_.output_interval);
+    }
+    const double* values = N_VGetArrayPointer(y_);
+    const double* rates = N_VGetArrayPointer(yp_);
+    y.assign(values, values + system_.size());
+    yp.assign(rates, rates + system_.size());
+  }
+
   SolverStatistics run(OutputSink& sink) {
     const double t0 = settings_.t_start;
     const double t_end = settings_.t_end;
@@ -426,6 +440,12 @@ class Integrator {
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink) {
   Integrator integrator(system, settings);
   return integrator.run(sink);
+}
+
+void start_state(System& system, const SimulationSettings& settings, std::vector<double>& y,
+                 std::vector<double>& yp) {
+  Integrator integrator(system, settings);
+  integrator.start_state(y, yp);
 }
 
 }  // namespace hpsim

@@ -10,6 +10,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "framework/model.hpp"
 #include "framework/system.hpp"
@@ -47,5 +48,9 @@ class SimulationError : public std::runtime_error {
 
 // Integrates `system` over model.settings, recording outputs into `sink`.
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink);
+
+// The consistent start state (y, y') at t_start, after `start: equilibrium` or `settle`.
+void start_state(System& system, const SimulationSettings& settings, std::vector<double>& y,
+                 std::vector<double>& yp);
 
 }  // namespace hpsim

@@ -193,6 +193,24 @@ TEST_F(Cli, CheckPrintsTheSystemSize) {
   EXPECT_TRUE(files().empty());
 }
 
+TEST_F(Cli, LinearizePrintsTheModes) {
+  // m x'' + c x' + k x = 0 (1 kg, 0.4 N*s/m, 100 N/m): s = -0.2 +- i sqrt(100 - 0.04),
+  // natural frequency sqrt(100)/2 pi = 1.592 Hz, damping ratio 0.4 / (2 sqrt(100)) = 0.02.
+  const CommandResult modes = hpsim({"linearize", kModels + "mass_spring_damper.yaml"});
+  ASSERT_EQ(modes.exit_code, 0) << modes.err;
+  EXPECT_NE(modes.out.find("| 1.592 | 0.02 | -0.2+9.998i | spring.s (1.00); "), std::string::npos)
+      << modes.out;
+  const CommandResult heavy =
+      hpsim({"linearize", kModels + "mass_spring_damper.yaml", "--set", "m=4 kg"});
+  ASSERT_EQ(heavy.exit_code, 0) << heavy.err;
+  EXPECT_NE(heavy.out.find("| 0.7958 | 0.01 | -0.05+5i |"), std::string::npos) << heavy.out;
+  const CommandResult capped =
+      hpsim({"linearize", kModels + "mass_spring_damper.yaml", "--max-frequency", "1"});
+  ASSERT_EQ(capped.exit_code, 0) << capped.err;
+  EXPECT_EQ(capped.out.find("| 1.592 |"), std::string::npos) << capped.out;
+  EXPECT_TRUE(files().empty());
+}
+
 TEST_F(Cli, ListAndDescribe) {
   const CommandResult list = hpsim({"list"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
