@@ -27,6 +27,35 @@ simulation: {t_end: 2 s, output_interval: 0.1 s, rtol: 1e-9, atol: 1e-10}
   }
 }
 
+TEST(RigidBody, VerticalPortsFollowWorldVerticalOrTheBodyAxis) {
+  // No gravity, 10 m/s forward, pitching at a steady 0.5 rad/s about a principal axis:
+  // the world velocity stays (10, 0, 0), so a point at the CG moves vertically at 0 in
+  // the world, while along the body's z axis (pitch theta = 0.5 t, nose down for q > 0
+  // in ISO axes) its velocity is 10 sin(theta).
+  const std::string model = R"(
+components:
+  body: {type: vehicle.rigid_body, mass: 1000 kg, inertia_xx: 100 kg*m^2, inertia_yy: 200 kg*m^2,
+         inertia_zz: 250 kg*m^2, points_x: [0], points_y: [0], points_z: [0], u0: 10 m/s,
+         q0: 0.5 rad/s, gravity: false, z_ports: PORTS}
+outputs: {vz: body.z1, pitch: body.pitch, Z: body.Z}
+simulation: {t_end: 2 s, output_interval: 0.1 s, rtol: 1e-9, atol: 1e-10}
+)";
+  const auto with_ports = [&](const std::string& ports) {
+    std::string text = model;
+    text.replace(text.find("PORTS"), 5, ports);
+    return simulate_text(text);
+  };
+  const auto world = with_ports("world");
+  const auto body = with_ports("body");
+  for (std::size_t i = 0; i < world.recorder.times.size(); ++i) {
+    const double theta = 0.5 * world.recorder.times[i];
+    EXPECT_NEAR(world.recorder.rows[i][1], theta, 1e-6);
+    EXPECT_NEAR(world.recorder.rows[i][0], 0.0, 1e-6);
+    EXPECT_NEAR(world.recorder.rows[i][2], 0.0, 1e-6);
+    EXPECT_NEAR(body.recorder.rows[i][0], 10.0 * std::sin(theta), 1e-5);
+  }
+}
+
 TEST(RigidBody, TumblingAboutTheIntermediateAxisConservesEnergyAndMomentum) {
   // A spin about the intermediate principal axis is unstable: the body tumbles, which
   // exercises every omega x (I omega) term. Energy and |L| stay constant.

@@ -16,9 +16,13 @@ namespace hpsim {
 //   I domega/dt + omega x (I omega) = sum r_k x F_k
 //   Euler rates: phi' = p + (q sin phi + r cos phi) tan theta, theta' = q cos phi - r sin phi,
 //                psi' = (q sin phi + r cos phi) / cos theta;   X' = R v
-// Each attachment point k at r_k (body coordinates, from the CG) has three ports, x<k>,
-// y<k>, z<k>, along the body axes. The body imposes their velocity (v + omega x r_k)
-// along that axis and takes the force F_k the net applies there. Where the paper writes
+// Each attachment point k at r_k (body coordinates, from the CG) has three ports: x<k>
+// and y<k> along the body axes, z<k> along the body's z axis (or world vertical with
+// `z_ports: world`). The body imposes the point's velocity v_k = v + omega x r_k along each
+// port's direction d and takes the force f the net applies there, f d in body axes. World
+// vertical is d = R^T e_Z = (-sin theta, cos theta sin phi, cos theta cos phi): what a
+// wheel moving vertically on its tyre needs, since along the body's z axis a pitched body
+// at speed U would see a spurious U sin theta between mount and wheel. Where the paper writes
 // the small-angle form (Eqs. 30-32 sum forces times lever arms), this is the same to first
 // order; the coupling terms of Eqs. 20-22 are the omega x v terms.
 class RigidBody final : public ComponentBase<RigidBody> {
@@ -31,8 +35,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
       "  I domega/dt + omega x (I omega) = sum r_k x F_k    (omega = (p, q, r))\n"
       "  phi' = p + (q sin phi + r cos phi) tan theta,  theta' = q cos phi - r sin phi,\n"
       "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
-      "  attachment k at r_k: ports x<k>, y<k>, z<k> along the body axes, imposing\n"
-      "  (v + omega x r_k) on their nets; F_k is the force the nets apply there";
+      "  attachment k at r_k: ports x<k>, y<k> along the body axes and z<k> along world\n"
+      "  vertical d = R^T e_Z (z_ports: world) or body z (z_ports: body, the default); each\n"
+      "  imposes d . (v + omega x r_k) on its net and applies the net's force f along d";
 
   explicit RigidBody(Builder& b) {
     mass_ = b.real("mass", "kg", std::nullopt, Bounds::positive(), "mass");
@@ -45,6 +50,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
     inertia_[2] = b.real("inertia_zz", "kg*m^2", std::nullopt, Bounds::positive(), "yaw inertia");
     inertia_xz_ = b.real("inertia_xz", "kg*m^2", 0.0, Bounds::any(), "product of inertia");
     gravity_ = b.boolean("gravity", true, "weight along world -z") ? kStandardGravity : 0.0;
+    world_vertical_ports_ =
+        b.choice("z_ports", {"body", "world"}, "body",
+                 "direction of the z<k> ports: world vertical or body z") == "world";
     const double start_velocity[3] = {
         b.real("u0", "m/s", 0.0, Bounds::any(), "initial forward speed"),
         b.real("v0", "m/s", 0.0, Bounds::any(), "initial lateral velocity"),
@@ -86,8 +94,11 @@ class RigidBody final : public ComponentBase<RigidBody> {
       const char* axes = "xyz";
       for (int a = 0; a < 3; ++a) {
         const std::string name = fmt::format("{}{}", axes[a], k + 1);
+        const std::string direction = a < 2 || !world_vertical_ports_
+                                          ? fmt::format("along body {}", axes[a])
+                                          : std::string("along world vertical");
         point.port[a] = b.port(name, Domain::kTranslational,
-                               fmt::format("attachment {}, along body {}", k + 1, axes[a]));
+                               fmt::format("attachment {}, {}", k + 1, direction));
         b.imposes_across(point.port[a]);
         point.force[a] = b.algebraic(fmt::format("f{}", name), "N", 0.0, 1e3,
                                      fmt::format("force the net applies at {}", name));
@@ -116,17 +127,28 @@ class RigidBody final : public ComponentBase<RigidBody> {
     const S sin_psi = sin(psi), cos_psi = cos(psi);
     S force[3] = {S(0.0), S(0.0), S(0.0)};
     S moment[3] = {S(0.0), S(0.0), S(0.0)};
+    const S z_direction[3] = {world_vertical_ports_ ? -sin_theta : S(0.0),
+                              world_vertical_ports_ ? cos_theta * sin_phi : S(0.0),
+                              world_vertical_ports_ ? cos_theta * cos_phi : S(1.0)};
     for (const Point& point : points_) {
       const double* o = point.offset.data();
       const S point_velocity[3] = {u + q * o[2] - r * o[1], v + r * o[0] - p * o[2],
                                    w + p * o[1] - q * o[0]};
       S f[3];
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < 2; ++a) {
         f[a] = x.value(point.force[a]);
         x.add_through(point.port[a], f[a]);
         x.set_residual(point.force[a], x.across(point.port[a]) - point_velocity[a]);
-        force[a] += f[a];
       }
+      const S vertical_force = x.value(point.force[2]);
+      x.add_through(point.port[2], vertical_force);
+      f[2] = S(0.0);
+      for (int a = 0; a < 3; ++a) f[a] += vertical_force * z_direction[a];
+      x.set_residual(point.force[2],
+                     x.across(point.port[2]) -
+                         (z_direction[0] * point_velocity[0] + z_direction[1] * point_velocity[1] +
+                          z_direction[2] * point_velocity[2]));
+      for (int a = 0; a < 3; ++a) force[a] += f[a];
       moment[0] += o[1] * f[2] - o[2] * f[1];
       moment[1] += o[2] * f[0] - o[0] * f[2];
       moment[2] += o[0] * f[1] - o[1] * f[0];
@@ -183,6 +205,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
   };
 
   double mass_ = 0.0, horizontal_mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
+  bool world_vertical_ports_ = false;
   double inertia_[3] = {0.0, 0.0, 0.0};
   VarId velocity_[3], rate_[3], angle_[3], position_[3];
   std::vector<Point> points_;
