@@ -266,6 +266,11 @@ class Equations {
         observed_(observed) {}
 
   double time() const { return time_; }
+  // The damping `start: settle` adds to each mechanical velocity, 0 outside the settle: a
+  // component whose velocity must settle to something else than its start value damps it
+  // itself (see vehicle.rigid_body) instead of declaring it kinetic.
+  double settling_damping() const { return settling_damping_; }
+  void set_settling_damping(double damping) { settling_damping_ = damping; }
 
   // Across value (pressure, velocity, angular velocity) of the net at `port`.
   const S& across(PortId port) const { return y_[layout_.port_var[port.index]]; }
@@ -307,6 +312,7 @@ class Equations {
   S* residual_;
   const double* modes_;
   double* observed_;
+  double settling_damping_ = 0.0;
 };
 
 using LocalState = Equations<double>;

@@ -16,8 +16,8 @@ namespace hpsim {
 template <class D, class Add>
 void evaluate_local_jacobian(const Component& component, const LocalLayout& layout, double t,
                              const double* y, const double* yp, const double* modes, double cj,
-                             std::vector<D>& ys, std::vector<D>& yps, std::vector<D>& rs,
-                             Add&& add) {
+                             std::vector<D>& ys, std::vector<D>& yps, std::vector<D>& rs, Add&& add,
+                             double settling_damping = 0.0) {
   constexpr int kWidth = static_cast<int>(std::tuple_size_v<decltype(D::derivative)>);
   const int num_vars = layout.num_vars();
   const int num_rows = layout.num_rows();
@@ -33,6 +33,7 @@ void evaluate_local_jacobian(const Component& component, const LocalLayout& layo
     }
     for (int i = 0; i < num_rows; ++i) rs[i] = D(0.0);
     Equations<D> equations(layout, t, ys.data(), yps.data(), rs.data(), modes, nullptr);
+    equations.set_settling_damping(settling_damping);
     component.evaluate(equations);
     for (int i = 0; i < num_rows; ++i) {
       for (int k = 0; k < width; ++k) add(i, start + k, rs[i].derivative[k]);

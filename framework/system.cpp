@@ -321,6 +321,7 @@ bool System::residual(double time, const double* y, const double* yp, double* r)
   for (const Slot& slot : slots_) {
     Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
                                 nullptr);
+    equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
     slot.instance->component->evaluate(equations);
   }
   // After the components: a kinetic variable's own equation is set, not added to.
@@ -342,6 +343,7 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
     std::fill(local_r_.begin(), local_r_.begin() + static_cast<std::ptrdiff_t>(num_rows), 0.0);
     Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                                 modes_.data() + slot.mode_offset, nullptr);
+    equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
     slot.instance->component->evaluate(equations);
     for (std::size_t i = 0; i < num_rows; ++i) {
       if (!std::isfinite(local_r_[i])) {
@@ -368,7 +370,8 @@ void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D
   evaluate_local_jacobian(
       *slot.instance->component, slot.layout, t, local_y_.data(), local_yp_.data(),
       modes_.data() + slot.mode_offset, cj, ys, yps, rs,
-      [&](int row, int var, double value) { values[positions[row * num_vars + var]] += value; });
+      [&](int row, int var, double value) { values[positions[row * num_vars + var]] += value; },
+      settling_ ? settling_damping_ : 0.0);
 }
 
 void System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {

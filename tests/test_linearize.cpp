@@ -73,9 +73,10 @@ TEST(Linearize, TruckBouncePitchAndRollAgainstHandCalculation) {
   // each corner's spring in series with its tyre, wheel masses neglected; bounce and
   // pitch couple through the uneven axle layout (the 2 x 2 problem K v = w^2 M v over
   // (Z, pitch)); roll on the springs and the bars, each bar in series with its axle's
-  // tyres in roll. The CG sits h = 0.6 m above the mounts, about which the body turns
-  // when the tyres take no horizontal force, so gravity takes m g h off both angular
-  // stiffnesses.
+  // tyres in roll. The CG sits h = 0.6 m above the mounts. With the tyres taking no
+  // horizontal force the wheels, which move with the mounts along x and y, and the body
+  // turn about their common CG: the angular inertias gain h^2 m_s m_w / (m_s + m_w), and
+  // gravity takes m_s g h off the angular stiffnesses.
   const std::string truck_dir = std::string(HPSIM_SOURCE_DIR) + "/models/truck/";
   const std::string text =
       "include_parameters: " + truck_dir +
@@ -103,16 +104,20 @@ TEST(Linearize, TruckBouncePitchAndRollAgainstHandCalculation) {
     const Eigen::Vector2d shape(1.0, -axle_x[axle]);  // nose-up pitch lowers the front
     stiffness += 2.0 * corner_k[axle] * shape * shape.transpose();
   }
-  const double body_mass = 16000.0, gravity_moment = body_mass * 9.81 * 0.6;
+  const double body_mass = 16000.0, wheels_mass = 8 * 500.0, mount_depth = 0.6;
+  const double gravity_moment = body_mass * 9.81 * mount_depth;
+  const double carried_inertia =
+      mount_depth * mount_depth * body_mass * wheels_mass / (body_mass + wheels_mass);
   stiffness(1, 1) -= gravity_moment;
-  const Eigen::Matrix2d mass = Eigen::Vector2d(body_mass, 43361.0).asDiagonal();
+  const Eigen::Matrix2d mass = Eigen::Vector2d(body_mass, 43361.0 + carried_inertia).asDiagonal();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> bounce_pitch(stiffness, mass);
   const double bounce = std::sqrt(bounce_pitch.eigenvalues()(0)) / (2 * std::numbers::pi);
   const double pitch = std::sqrt(bounce_pitch.eigenvalues()(1)) / (2 * std::numbers::pi);
   const double half_track = 1.08, bar = 80000.0, tyre_roll = 2 * tyre * half_track * half_track;
   const double roll_stiffness = 4 * (kf + kr) * half_track * half_track +
                                 4 * bar * tyre_roll / (bar + tyre_roll) - gravity_moment;
-  const double roll = std::sqrt(roll_stiffness / 5238.0) / (2 * std::numbers::pi);
+  const double roll =
+      std::sqrt(roll_stiffness / (5238.0 + carried_inertia)) / (2 * std::numbers::pi);
 
   // Each hand value must be matched by a mode within the tolerance in which that body
   // motion is the larger part (bounce and pitch share their two modes).
@@ -124,7 +129,7 @@ TEST(Linearize, TruckBouncePitchAndRollAgainstHandCalculation) {
     }
     return false;
   };
-  // The hand model leaves out the wheel masses, which take part in all three modes.
+  // The hand model leaves out the wheels' vertical motion, which takes part in all three.
   EXPECT_TRUE(matched(bounce, "truck.body.Z", 0.03)) << "bounce " << bounce << " Hz";
   EXPECT_TRUE(matched(pitch, "truck.body.pitch", 0.03)) << "pitch " << pitch << " Hz";
   EXPECT_TRUE(matched(roll, "truck.body.roll", 0.03)) << "roll " << roll << " Hz";

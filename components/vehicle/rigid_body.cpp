@@ -72,7 +72,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
     const char* names[3] = {"u", "v", "w"};
     for (int i = 0; i < 3; ++i) {
       velocity_[i] = b.differential(names[i], "m/s", start_velocity[i], 1.0, "body-axis velocity");
-      b.kinetic(velocity_[i]);
+      // With world-vertical ports a pitched body at speed rests at w = u tan(theta), not at
+      // its start value: the body damps its world vertical velocity itself in the settle.
+      if (i < 2 || !world_vertical_ports_) b.kinetic(velocity_[i]);
     }
     const char* rates[3] = {"p", "q", "r"};
     for (int i = 0; i < 3; ++i) {
@@ -165,8 +167,16 @@ class RigidBody final : public ComponentBase<RigidBody> {
     const double carried = horizontal_mass_;
     x.set_residual(velocity_[0], carried * acceleration[0] - mass_ * gravity[0] - force[0]);
     x.set_residual(velocity_[1], carried * acceleration[1] - mass_ * gravity[1] - force[1]);
+    // World velocity R v, R = Rz(psi) Ry(theta) Rx(phi).
+    const S world[3] = {
+        cos_psi * cos_theta * u + (cos_psi * sin_theta * sin_phi - sin_psi * cos_phi) * v +
+            (cos_psi * sin_theta * cos_phi + sin_psi * sin_phi) * w,
+        sin_psi * cos_theta * u + (sin_psi * sin_theta * sin_phi + cos_psi * cos_phi) * v +
+            (sin_psi * sin_theta * cos_phi - cos_psi * sin_phi) * w,
+        -sin_theta * u + cos_theta * sin_phi * v + cos_theta * cos_phi * w};
+    const S settle_force = world_vertical_ports_ ? x.settling_damping() * world[2] : S(0.0);
     x.set_residual(velocity_[2], mass_ * (x.derivative(velocity_[2]) - gravity[2]) +
-                                     carried * (p * v - q * u) - force[2]);
+                                     carried * (p * v - q * u) - force[2] + settle_force);
     // I omega' + omega x (I omega) = M, with the xz product of inertia.
     const double ixx = inertia_[0], iyy = inertia_[1], izz = inertia_[2], ixz = inertia_xz_;
     const S dp = x.derivative(rate_[0]), dq = x.derivative(rate_[1]), dr = x.derivative(rate_[2]);
@@ -178,13 +188,6 @@ class RigidBody final : public ComponentBase<RigidBody> {
                                   (p + (q * sin_phi + r * cos_phi) * sin_theta / cos_theta));
     x.set_residual(angle_[1], x.derivative(angle_[1]) - (q * cos_phi - r * sin_phi));
     x.set_residual(angle_[2], x.derivative(angle_[2]) - (q * sin_phi + r * cos_phi) / cos_theta);
-    // World velocity R v, R = Rz(psi) Ry(theta) Rx(phi).
-    const S world[3] = {
-        cos_psi * cos_theta * u + (cos_psi * sin_theta * sin_phi - sin_psi * cos_phi) * v +
-            (cos_psi * sin_theta * cos_phi + sin_psi * sin_phi) * w,
-        sin_psi * cos_theta * u + (sin_psi * sin_theta * sin_phi + cos_psi * cos_phi) * v +
-            (sin_psi * sin_theta * cos_phi - cos_psi * sin_phi) * w,
-        -sin_theta * u + cos_theta * sin_phi * v + cos_theta * cos_phi * w};
     for (int i = 0; i < 3; ++i) x.set_residual(position_[i], x.derivative(position_[i]) - world[i]);
     if (x.observing()) {
       for (int i = 0; i < 3; ++i) x.observe(acceleration_[i], acceleration[i]);

@@ -23,7 +23,7 @@ parameters:
   preload_4: -($k_s_rear * ($level_a - $level_b * $L2) - $rod_gas_force)
 components:
   body: {type: vehicle.rigid_body, mass: $m_s, inertia_xx: $inertia_xx, inertia_yy: $inertia_yy,
-         inertia_zz: $inertia_zz, u0: $speed, carried_mass: 8 * $m_us,
+         inertia_zz: $inertia_zz, u0: $speed, carried_mass: 8 * $m_us, z_ports: world,
          points_x: [$L1, $L1, $L3, $L3, -$L4, -$L4, -$L2, -$L2],
          points_y: [$half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track],
          points_z: [-$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height]}
