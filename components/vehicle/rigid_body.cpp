@@ -174,6 +174,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
         sin_psi * cos_theta * u + (sin_psi * sin_theta * sin_phi + cos_psi * cos_phi) * v +
             (sin_psi * sin_theta * cos_phi - cos_psi * sin_phi) * w,
         -sin_theta * u + cos_theta * sin_phi * v + cos_theta * cos_phi * w};
+    // In `start: settle` (zero otherwise): w is not kinetic with world ports, because a
+    // pitched body at speed rests at w = u tan(theta); what must come to rest is Z'.
     const S settle_force = world_vertical_ports_ ? x.settling_damping() * world[2] : S(0.0);
     x.set_residual(velocity_[2], mass_ * (x.derivative(velocity_[2]) - gravity[2]) +
                                      carried * (p * v - q * u) - force[2] + settle_force);
