@@ -96,11 +96,13 @@ TEST(Truck, WithoutDampingItConservesEnergy) {
   // Linear dampers set to zero, no tyre damping, rolling resistance or slip stiffness,
   // a flat road: the truck dropped onto its tyres (start: given) swings without losing
   // energy. Every storage element reports an `energy` observable; their sum is constant.
+  // At 20 m/s, so that the pitching body's world-vertical mounts and body-axis forward
+  // motion must exchange energy exactly.
   std::string text = "include_parameters: " + std::string(HPSIM_SOURCE_DIR) +
                      "/models/truck/parameters.yaml\ncomponents:\n  truck: {subsystem: " +
                      std::string(HPSIM_SOURCE_DIR) +
                      "/models/truck/truck.yaml, damper: linear, c_us: 0 N*s/m, road_kind: sine, "
-                     "speed: 1 m/s, rod_gas_force: 0 N, longitudinal_stiffness: 1e-6 N, "
+                     "speed: 20 m/s, rod_gas_force: 0 N, longitudinal_stiffness: 1e-6 N, "
                      "cornering_stiffness: 1e-6 N/rad}\n"
                      "simulation: {t_end: 2 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-9}\n";
   LoadOptions options;
