@@ -92,6 +92,29 @@ simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
 namespace hpsim {
 namespace {
 
+TEST(Truck, DriveTorqueOnTheRearAxlesAcceleratesIt) {
+  // Flat road, torque T on each of the four rear wheels: once the slips have built up,
+  // a = (4 T / R - f_r W) / (m_s + 8 m_w + 8 J / R^2), the wheels' spin inertia counting
+  // through R. Coasting (T = 0), rolling resistance alone slows it down.
+  auto mean_acceleration = [](const std::string& torque) {
+    LoadOptions options;
+    for (int k = 1; k <= 8; ++k)
+      options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
+    const auto run = testing::simulate_model(load_model_from_string(
+        truck_model(", road_kind: sine, speed: 20 m/s, drive_torque: " + torque, "4 s"),
+        "drive.yaml", options));
+    const auto& times = run.recorder.times;
+    const auto speed = run.column("speed");
+    const std::size_t from = std::lower_bound(times.begin(), times.end(), 1.0) - times.begin();
+    return (speed.back() - speed[from]) / (times.back() - times[from]);
+  };
+  const double radius = 0.499, weight = 20000.0 * 9.80665, rolling = 0.006 * weight;
+  const double inertia = 20000.0 + 8 * 20.0 / (radius * radius);
+  EXPECT_NEAR(mean_acceleration("2000 N*m"), (4 * 2000.0 / radius - rolling) / inertia,
+              0.01 * (4 * 2000.0 / radius) / inertia);
+  EXPECT_NEAR(mean_acceleration("0 N*m"), -rolling / inertia, 0.01 * rolling / inertia);
+}
+
 TEST(Truck, WithoutDampingItConservesEnergy) {
   // Linear dampers set to zero, no tyre damping, rolling resistance or slip stiffness,
   // a flat road: the truck dropped onto its tyres (start: given) swings without losing

@@ -13,9 +13,10 @@ namespace hpsim {
 //   linear: Fxw = Cx kappa,  Fyw = -Ca alpha
 //   dugoff: lambda = mu Fz / (2 sqrt((Cx kappa)^2 + (Ca tan alpha)^2)),
 //           f = lambda (2 - lambda) below 1, else 1;  Fxw = f Cx kappa, Fyw = -f Ca tan alpha
-//   rolling resistance: Fxw -= f_r Fz tanh(Vcx / v_s)
+//   rolling resistance: a moment -R f_r Fz tanh(w R / v_s) on the wheel (the load acts
+//   ahead of the hub); the slip force it calls up is what slows the vehicle
 //   body axes (Eqs. 27-28): Fx = Fxw cos d - Fyw sin d,  Fy = Fxw sin d + Fyw cos d
-//   on the wheel (Eq. 33): torque -R Fxw
+//   on the wheel (Eq. 33): torque -R Fxw, plus the rolling-resistance moment
 // |Vcx|_s = sqrt(Vcx^2 + v_s^2) keeps the slips finite at standstill.
 class Tyre final : public ComponentBase<Tyre> {
  public:
@@ -24,7 +25,7 @@ class Tyre final : public ComponentBase<Tyre> {
       "  Vcx = Vx cos d + Vy sin d,  Vcy = -Vx sin d + Vy cos d   (d: steer angle)\n"
       "  kappa = (w R - Vcx)/|Vcx|_s,  alpha = atan(Vcy/|Vcx|_s),  |Vcx|_s = sqrt(Vcx^2 + v_s^2)\n"
       "  linear: Fxw = Cx kappa, Fyw = -Ca alpha;  dugoff: saturated by mu Fz (lambda law)\n"
-      "  rolling resistance Fxw -= f_r Fz tanh(Vcx/v_s);  torque on the wheel -R Fxw\n"
+      "  torque on the wheel -R (Fxw + f_r Fz tanh(w R/v_s))  (rolling resistance: a moment)\n"
       "  Fx = Fxw cos d - Fyw sin d, Fy = Fxw sin d + Fyw cos d on the hub's x and y nets\n"
       "  vertical: as vehicle.tyre_vertical";
 
@@ -67,10 +68,10 @@ class Tyre final : public ComponentBase<Tyre> {
     S longitudinal = longitudinal_stiffness_ * kappa;
     S lateral =
         dugoff_ ? -cornering_stiffness_ * tan_alpha : -cornering_stiffness_ * atan(tan_alpha);
+    // A tyre pulled off the road (negative load while the contact law still holds) has no
+    // grip and no rolling resistance.
+    const S grip_load = load > 0.0 ? load : S(0.0);
     if (dugoff_) {
-      // A tyre pulled off the road (negative load while the contact law still holds)
-      // has no grip.
-      const S grip_load = load > 0.0 ? load : S(0.0);
       const S demand = sqrt(longitudinal * longitudinal + lateral * lateral);
       if (demand > 1e-9) {
         const S lambda = friction_ * grip_load / (2.0 * demand);
@@ -81,12 +82,13 @@ class Tyre final : public ComponentBase<Tyre> {
         }
       }
     }
-    longitudinal = longitudinal - rolling_resistance_ * load * tanh(contact_x / slip_velocity_);
+    const S rim_speed = x.across(spin_) * radius_;
+    const S rolling = rolling_resistance_ * grip_load * tanh(rim_speed / slip_velocity_);
     const S fx = longitudinal * cos_d - lateral * sin_d;
     const S fy = longitudinal * sin_d + lateral * cos_d;
     x.add_through(longitudinal_, -fx);
     x.add_through(lateral_, -fy);
-    x.add_through(spin_, radius_ * longitudinal);
+    x.add_through(spin_, radius_ * (longitudinal + rolling));
     x.observe(force_x_, fx);
     x.observe(force_y_, fy);
     x.observe(load_, load);

@@ -13,6 +13,7 @@ ports:
   x: wheel.x
   y: wheel.y
   steer: wheel.steer
+  drive: wheel.drive
 components:
   spring: {type: translational.spring, stiffness: $k_s, preload: $spring_preload}
   damper: {subsystem: ../dampers/$damper.yaml}

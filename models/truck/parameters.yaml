@@ -26,3 +26,4 @@ road_class: C          # Gq(n0) = 256e-6 m^3, the paper's "256 x 10^-6"
 seed: 1
 steer_angle: 0 rad     # front-axle steer step (0: straight driving)
 steer_time: 1 s
+drive_torque: 0 N*m    # chosen: torque on each driven wheel (axles 3-4); 0: coasting

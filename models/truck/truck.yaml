@@ -40,6 +40,12 @@ components:
   arb3: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   arb4: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   steering: {type: signal.step, height: $steer_angle, time: $steer_time}
+  # Axles 3 and 4 are driven, with the same torque on each wheel.
+  drive_command: {type: signal.constant, value: $drive_torque / (1 N*m)}
+  drive5: {type: rotational.torque}
+  drive6: {type: rotational.torque}
+  drive7: {type: rotational.torque}
+  drive8: {type: rotational.torque}
 connections:
   - [body.z1, corner1.body, arb1.left_body]
   - [corner1.hub, arb1.left_wheel]
@@ -74,6 +80,11 @@ connections:
   - [body.x8, corner8.x]
   - [body.y8, corner8.y]
   - [steering.y, corner1.steer, corner2.steer, corner3.steer, corner4.steer]
+  - [drive_command.y, drive5.u, drive6.u, drive7.u, drive8.u]
+  - [drive5.p, corner5.drive]
+  - [drive6.p, corner6.drive]
+  - [drive7.p, corner7.drive]
+  - [drive8.p, corner8.drive]
 outputs:
   body_ax: body.ax
   body_ay: body.ay

@@ -11,6 +11,7 @@ ports:
   x: tyre.x
   y: tyre.y
   steer: tyre.steer
+  drive: spin.p        # drive or brake torque acts here (Eq. 33)
 components:
   road: {type: vehicle.road, kind: $road_kind, class: $road_class, speed: $speed, delay: $delay,
          seed: $seed}
