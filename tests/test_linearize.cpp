@@ -1,6 +1,5 @@
 // Modes from the linearization: the quarter car against its characteristic polynomial,
 // the truck's bounce, pitch and roll against hand calculation.
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -10,6 +9,7 @@
 
 #include "solvers/linearize.hpp"
 #include "tests/simulation_run.hpp"
+#include "tests/truck_netlist.hpp"
 
 namespace hpsim {
 namespace {
@@ -77,18 +77,13 @@ TEST(Linearize, TruckBouncePitchAndRollAgainstHandCalculation) {
   // horizontal force the wheels, which move with the mounts along x and y, and the body
   // turn about their common CG: the angular inertias gain h^2 m_s m_w / (m_s + m_w), and
   // gravity takes m_s g h off the angular stiffnesses.
-  const std::string truck_dir = std::string(HPSIM_SOURCE_DIR) + "/models/truck/";
-  const std::string text =
-      "include_parameters: " + truck_dir +
-      "parameters.yaml\ncomponents:\n  truck: {subsystem: " + truck_dir +
-      "truck.yaml, damper: linear, c_us: 0 N*s/m, road_kind: sine, speed: 1 m/s, "
-      "longitudinal_stiffness: 1e-6 N, cornering_stiffness: 1e-6 N/rad}\n"
-      "simulation: {t_end: 1 s, start: settle}\n";
+  const std::string text = testing::truck_netlist(
+      ", damper: linear, c_us: 0 N*s/m, road_kind: sine, speed: 1 m/s, "
+      "longitudinal_stiffness: 1e-6 N, cornering_stiffness: 1e-6 N/rad",
+      "simulation: {t_end: 1 s, start: settle}\n");
   LoadOptions options;
-  for (int k = 1; k <= 8; ++k) {
-    options.overrides.emplace_back(fmt::format("truck.corner{}.damper.damping", k), "0 N*s/m");
-    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
-  }
+  testing::set_on_every_corner(options, "damper.damping", "0 N*s/m");
+  testing::set_on_every_corner(options, "wheel.road.amplitude", "0 m");
   const Model model = load_model_from_string(text, "undamped.yaml", options);
   System system(model);
   std::vector<double> y, yp;

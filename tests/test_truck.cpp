@@ -6,22 +6,22 @@
 #include <cmath>
 
 #include "tests/simulation_run.hpp"
+#include "tests/truck_netlist.hpp"
 
 namespace hpsim {
 namespace {
 
 // The truck subsystem with every output, for a short run.
 std::string truck_model(const std::string& instance_parameters, const std::string& t_end) {
-  std::string text = "include_parameters: " + std::string(HPSIM_SOURCE_DIR) +
-                     "/models/truck/parameters.yaml\ncomponents:\n  truck: {subsystem: " +
-                     std::string(HPSIM_SOURCE_DIR) + "/models/truck/truck.yaml" +
-                     instance_parameters + "}\noutputs:\n";
+  std::string outputs = "outputs:\n";
   for (const char* name : {"body_ay", "roll_acc", "yaw_acc", "yaw_rate", "speed"}) {
-    text += fmt::format("  {0}: truck.{0}\n", name);
+    outputs += fmt::format("  {0}: truck.{0}\n", name);
   }
-  for (int k = 1; k <= 8; ++k) text += fmt::format("  tyre_force_{0}: truck.tyre_force_{0}\n", k);
-  return text + "simulation: {t_end: " + t_end +
-         ", output_interval: 10 ms, rtol: 1e-6, start: settle}\n";
+  for (int k = 1; k <= 8; ++k)
+    outputs += fmt::format("  tyre_force_{0}: truck.tyre_force_{0}\n", k);
+  return testing::truck_netlist(instance_parameters,
+                                outputs + "simulation: {t_end: " + t_end +
+                                    ", output_interval: 10 ms, rtol: 1e-6, start: settle}\n");
 }
 
 TEST(Truck, StaticWheelLoadsCarryTheWeightAndBalanceThePitch) {
@@ -98,8 +98,7 @@ TEST(Truck, DriveTorqueOnTheRearAxlesAcceleratesIt) {
   // through R. Coasting (T = 0), rolling resistance alone slows it down.
   auto mean_acceleration = [](const std::string& torque) {
     LoadOptions options;
-    for (int k = 1; k <= 8; ++k)
-      options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
+    testing::set_on_every_corner(options, "wheel.road.amplitude", "0 m");
     const auto run = testing::simulate_model(load_model_from_string(
         truck_model(", road_kind: sine, speed: 20 m/s, drive_torque: " + torque, "4 s"),
         "drive.yaml", options));
@@ -121,20 +120,14 @@ TEST(Truck, WithoutDampingItConservesEnergy) {
   // energy. Every storage element reports an `energy` observable; their sum is constant.
   // At 20 m/s, so that the pitching body's world-vertical mounts and body-axis forward
   // motion must exchange energy exactly.
-  std::string text = "include_parameters: " + std::string(HPSIM_SOURCE_DIR) +
-                     "/models/truck/parameters.yaml\ncomponents:\n  truck: {subsystem: " +
-                     std::string(HPSIM_SOURCE_DIR) +
-                     "/models/truck/truck.yaml, damper: linear, c_us: 0 N*s/m, road_kind: sine, "
-                     "speed: 20 m/s, rod_gas_force: 0 N, longitudinal_stiffness: 1e-6 N, "
-                     "cornering_stiffness: 1e-6 N/rad}\n"
-                     "simulation: {t_end: 2 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-9}\n";
+  const std::string text = testing::truck_netlist(
+      ", damper: linear, c_us: 0 N*s/m, road_kind: sine, speed: 20 m/s, rod_gas_force: 0 N, "
+      "longitudinal_stiffness: 1e-6 N, cornering_stiffness: 1e-6 N/rad",
+      "simulation: {t_end: 2 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-9}\n");
   LoadOptions options;
-  for (int k = 1; k <= 8; ++k) {
-    options.overrides.emplace_back(fmt::format("truck.corner{}.damper.damping", k), "0 N*s/m");
-    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.tyre.rolling_resistance", k),
-                                   "0");
-    options.overrides.emplace_back(fmt::format("truck.corner{}.wheel.road.amplitude", k), "0 m");
-  }
+  testing::set_on_every_corner(options, "damper.damping", "0 N*s/m");
+  testing::set_on_every_corner(options, "wheel.tyre.rolling_resistance", "0");
+  testing::set_on_every_corner(options, "wheel.road.amplitude", "0 m");
   const auto run = testing::simulate_model(load_model_from_string(text, "energy.yaml", options));
   std::vector<int> energies;
   for (std::size_t i = 0; i < run.model.outputs.size(); ++i) {

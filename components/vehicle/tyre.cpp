@@ -18,7 +18,7 @@ namespace hpsim {
 //   body axes (Eqs. 27-28): Fx = Fxw cos d - Fyw sin d,  Fy = Fxw sin d + Fyw cos d
 //   on the wheel (Eq. 33): torque -R Fxw, plus the rolling-resistance moment
 // |Vcx|_s = sqrt(Vcx^2 + v_s^2) keeps the slips finite at standstill.
-class Tyre final : public ComponentBase<Tyre> {
+class Tyre final : public ContactComponent<Tyre> {
  public:
   static constexpr const char* kDescription =
       "Tyre with vertical contact (lift-off) and slip forces (paper Eqs. 27-29, 33).\n"
@@ -29,7 +29,7 @@ class Tyre final : public ComponentBase<Tyre> {
       "  Fx = Fxw cos d - Fyw sin d, Fy = Fxw sin d + Fyw cos d on the hub's x and y nets\n"
       "  vertical: as vehicle.tyre_vertical";
 
-  explicit Tyre(Builder& b) : contact_(b) {
+  explicit Tyre(Builder& b) : ContactComponent(b) {
     radius_ = b.real("radius", "m", std::nullopt, Bounds::positive(), "effective rolling radius");
     longitudinal_stiffness_ = b.real("longitudinal_stiffness", "N", std::nullopt,
                                      Bounds::positive(), "Cx: force per unit slip ratio");
@@ -98,18 +98,7 @@ class Tyre final : public ComponentBase<Tyre> {
     x.observe(slip_angle_, atan(tan_alpha));
   }
 
-  void zero_crossings(const LocalState& x, std::span<double> g) const override {
-    contact_.zero_crossings(x, g);
-  }
-  void on_zero_crossing(int, int direction, const LocalState& x, Modes& modes) const override {
-    contact_.on_zero_crossing(direction, x, modes);
-  }
-  void initialize_modes(const LocalState& x, Modes& modes) const override {
-    contact_.initialize_modes(x, modes);
-  }
-
  private:
-  VerticalContact contact_;
   double radius_ = 0.0, longitudinal_stiffness_ = 0.0, cornering_stiffness_ = 0.0;
   bool dugoff_ = true;
   double friction_ = 0.9, rolling_resistance_ = 0.0, slip_velocity_ = 0.5;

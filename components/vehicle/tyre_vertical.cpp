@@ -7,7 +7,7 @@ namespace hpsim {
 // and the hub, that can lift off (see VerticalContact).
 // The damping acts on the hub velocity only: paper Eq. 19 applies c to (z_r' - z_us'),
 // which is a train of impulses on the random-step road.
-class TyreVertical final : public ComponentBase<TyreVertical> {
+class TyreVertical final : public ContactComponent<TyreVertical> {
  public:
   static constexpr const char* kDescription =
       "Vertical tyre: point-contact spring and damper on a road height signal, with lift-off.\n"
@@ -17,7 +17,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
       "  equilibrium solve; lift-off (F falls to 0) and touch-down (d rises to 0) are events\n"
       "  load_change = F - F(t0): the dynamic tyre load";
 
-  explicit TyreVertical(Builder& b) : contact_(b) {
+  explicit TyreVertical(Builder& b) : ContactComponent(b) {
     force_ = b.observable("force", "N", "tyre load (vertical force on the hub)");
     load_change_ = b.observable("load_change", "N", "tyre load minus the static load");
     energy_ = b.observable("energy", "J", "energy in the tyre's radial spring");
@@ -33,18 +33,7 @@ class TyreVertical final : public ComponentBase<TyreVertical> {
     x.observe(compression_, contact_.compression(x));
   }
 
-  void zero_crossings(const LocalState& x, std::span<double> g) const override {
-    contact_.zero_crossings(x, g);
-  }
-  void on_zero_crossing(int, int direction, const LocalState& x, Modes& modes) const override {
-    contact_.on_zero_crossing(direction, x, modes);
-  }
-  void initialize_modes(const LocalState& x, Modes& modes) const override {
-    contact_.initialize_modes(x, modes);
-  }
-
  private:
-  VerticalContact contact_;
   ObservableId force_, load_change_, compression_, energy_;
 };
 

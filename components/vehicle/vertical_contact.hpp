@@ -84,4 +84,24 @@ class VerticalContact {
   ModeId contact_, start_load_;
 };
 
+// A component resting on the road through a VerticalContact: owns it and hands it the
+// lift-off and touch-down events.
+template <class Derived>
+class ContactComponent : public ComponentBase<Derived> {
+ public:
+  void zero_crossings(const LocalState& x, std::span<double> g) const override {
+    contact_.zero_crossings(x, g);
+  }
+  void on_zero_crossing(int, int direction, const LocalState& x, Modes& modes) const override {
+    contact_.on_zero_crossing(direction, x, modes);
+  }
+  void initialize_modes(const LocalState& x, Modes& modes) const override {
+    contact_.initialize_modes(x, modes);
+  }
+
+ protected:
+  explicit ContactComponent(Builder& b) : contact_(b) {}
+  VerticalContact contact_;
+};
+
 }  // namespace hpsim
