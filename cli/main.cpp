@@ -1,5 +1,6 @@
 // hpsim command line: run, check, list, describe.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include "framework/netlist.hpp"
 #include "framework/plugin.hpp"
 #include "framework/recorder.hpp"
+#include "framework/state_space.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
 #include "solvers/linearize.hpp"
@@ -145,16 +147,57 @@ int command_plot(const std::vector<std::string>& arguments) {
   return 2;
 }
 
-int command_linearize(const std::string& model_path, const LoadOptions& options,
-                      double max_frequency) {
-  const hpsim::Model model = hpsim::load_model(model_path, options);
+struct LinearizeOptions {
+  double max_frequency = 0.0;
+  std::vector<std::string> inputs;   // "component.port" of signal outputs
+  std::vector<std::string> outputs;  // names of the model's outputs
+  std::string discrete;              // sample time with unit; empty: continuous
+  std::string save;                  // state-space file to write
+};
+
+// The signal net that output port `reference` ("drive_command.y") drives.
+int input_net(const hpsim::Model& model, const hpsim::System& system,
+              const std::string& reference) {
+  const std::size_t dot = reference.rfind('.');
+  const int component =
+      dot == std::string::npos ? -1 : model.find_component(reference.substr(0, dot));
+  if (component < 0) {
+    throw CLI::ValidationError(
+        "--input",
+        fmt::format("'{}' is not 'component.port' of a component of {}", reference, model.name));
+  }
+  const hpsim::Declaration& declaration = model.components[component].component->declaration();
+  const int port = declaration.find_port(reference.substr(dot + 1));
+  if (port < 0 || declaration.ports[port].direction != hpsim::PortDirection::kOutput) {
+    throw CLI::ValidationError(
+        "--input", fmt::format("'{}': component '{}' ({}) has no signal output '{}'", reference,
+                               model.components[component].name,
+                               model.components[component].type->name, reference.substr(dot + 1)));
+  }
+  const hpsim::Output net{reference, "1", component, hpsim::OutputSource::kAcross, port, {}};
+  return system.output_unknown(net);
+}
+
+void print_matrix(const char* name, const Eigen::MatrixXd& matrix) {
+  std::cout << fmt::format("{} ({} x {}):\n", name, matrix.rows(), matrix.cols());
+  for (Eigen::Index i = 0; i < matrix.rows(); ++i) {
+    std::string row;
+    for (Eigen::Index j = 0; j < matrix.cols(); ++j) row += fmt::format(" {:12.6g}", matrix(i, j));
+    std::cout << row << "\n";
+  }
+}
+
+int command_linearize(const std::string& model_path, const LoadOptions& load_options,
+                      const LinearizeOptions& options) {
+  const hpsim::Model model = hpsim::load_model(model_path, load_options);
   hpsim::System system(model);
   std::vector<double> y, yp;
   hpsim::start_state(system, model.settings, y, yp);
-  const std::vector<hpsim::Mode> modes = hpsim::linear_modes(system, model.settings.t_start, y, yp);
-  std::cout << fmt::format("{}: modes about the start state (t = {:g} s){}\n", model.name,
-                           model.settings.t_start,
-                           max_frequency > 0 ? fmt::format(", up to {:g} Hz", max_frequency) : "");
+  const double t = model.settings.t_start;
+  const std::vector<hpsim::Mode> modes = hpsim::linear_modes(system, t, y, yp);
+  std::cout << fmt::format(
+      "{}: modes about the start state (t = {:g} s){}\n", model.name, t,
+      options.max_frequency > 0 ? fmt::format(", up to {:g} Hz", options.max_frequency) : "");
   // Free rigid-body motions (travel, heading) and integrators have eigenvalues that are
   // zero up to round-off in the Jacobian; listing them would only add noise.
   const double slowest_listed = 1e-3;
@@ -163,7 +206,7 @@ int command_linearize(const std::string& model_path, const LoadOptions& options,
   std::cout << "| frequency [Hz] | damping ratio | eigenvalue [1/s] | moves most |\n"
                "|---:|---:|---|---|\n";
   for (const hpsim::Mode& mode : modes) {
-    if (max_frequency > 0 && mode.frequency > max_frequency) continue;
+    if (options.max_frequency > 0 && mode.frequency > options.max_frequency) continue;
     if (std::abs(mode.eigenvalue) < slowest_listed) continue;
     std::string moves;
     for (std::size_t k = 0; k < std::min<std::size_t>(3, mode.participation.size()); ++k) {
@@ -173,6 +216,51 @@ int command_linearize(const std::string& model_path, const LoadOptions& options,
     std::cout << fmt::format("| {:.4g} | {:.4g} | {:.4g}{:+.4g}i | {} |\n", mode.frequency,
                              mode.damping_ratio, mode.eigenvalue.real(), mode.eigenvalue.imag(),
                              moves);
+  }
+  if (options.inputs.empty() && options.outputs.empty() && options.save.empty()) return 0;
+
+  std::vector<int> inputs;
+  for (const std::string& reference : options.inputs)
+    inputs.push_back(input_net(model, system, reference));
+  std::vector<hpsim::Output> outputs;
+  for (const std::string& name : options.outputs) {
+    const auto found = std::find_if(model.outputs.begin(), model.outputs.end(),
+                                    [&](const hpsim::Output& o) { return o.name == name; });
+    if (found == model.outputs.end()) {
+      std::vector<std::string> available;
+      for (const auto& output : model.outputs) available.push_back(output.name);
+      throw CLI::ValidationError(
+          "--output", fmt::format("'{}' is not an output of {} (outputs: {})", name, model.name,
+                                  fmt::join(available, ", ")));
+    }
+    outputs.push_back(*found);
+  }
+  if (options.outputs.empty()) outputs = model.outputs;
+  hpsim::StateSpaceModel linear = hpsim::linear_state_space(system, t, y, yp, inputs, outputs);
+  linear.source = fmt::format("hpsim linearize {} at t = {:g} s", model_path, t);
+  if (!options.discrete.empty()) {
+    double period = 0.0;
+    try {
+      period = hpsim::parse_value_as(options.discrete, "s");
+    } catch (const hpsim::UnitError& error) {
+      throw CLI::ValidationError("--discrete", error.what());
+    }
+    if (!(period > 0.0)) throw CLI::ValidationError("--discrete", "the sample time must be > 0");
+    linear = hpsim::discretize(linear, period);
+  }
+  std::cout << fmt::format("\n{} state-space model: {} states, {} inputs ({}), {} outputs ({})\n",
+                           linear.discrete ? "discrete" : "continuous", linear.num_states(),
+                           linear.num_inputs(), fmt::join(linear.inputs, ", "),
+                           linear.num_outputs(), fmt::join(linear.outputs, ", "));
+  if (linear.num_states() <= 12) {
+    print_matrix("A", linear.A);
+    print_matrix("B", linear.B);
+    print_matrix("C", linear.C);
+    print_matrix("D", linear.D);
+  }
+  if (!options.save.empty()) {
+    hpsim::write_state_space(linear, options.save);
+    std::cout << fmt::format("-> {}\n", options.save);
   }
   return 0;
 }
@@ -287,14 +375,24 @@ int main(int argc, char** argv) {
   merge->add_option("directories", merge_directories, "results folders of the shards")->required();
   merge->add_option("-o,--output", merge_output, "where summary.csv and summary.md go")->required();
 
-  double max_frequency = 0.0;
   CLI::App* linearize = app.add_subcommand("linearize", "modes of the model about its start state");
   linearize->add_option("model", model_path, "netlist file (.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   linearize->add_option("--set", settings,
                         "override a parameter: name=value or component.param=value");
-  linearize->add_option("--max-frequency", max_frequency, "list modes up to this frequency [Hz]");
+  LinearizeOptions linearize_options;
+  linearize->add_option("--max-frequency", linearize_options.max_frequency,
+                        "list modes up to this frequency [Hz]");
+  linearize->add_option("--input", linearize_options.inputs,
+                        "an input u: the signal output 'component.port' that drives it "
+                        "(repeatable)");
+  linearize->add_option("--output", linearize_options.outputs,
+                        "an output y: a name from the model's outputs (repeatable; default all)");
+  linearize->add_option("--discrete", linearize_options.discrete,
+                        "zero-order-hold discretization at this sample time (e.g. '10 ms')");
+  linearize->add_option("--save", linearize_options.save,
+                        "write A, B, C, D to this state-space file (YAML)");
   add_plugin_option(linearize);
 
   std::vector<std::string> plot_arguments;
@@ -357,7 +455,7 @@ int main(int argc, char** argv) {
       return hpsim::cli::run_batch(batch_options);
     }
     if (linearize->parsed())
-      return command_linearize(model_path, make_options(settings, ""), max_frequency);
+      return command_linearize(model_path, make_options(settings, ""), linearize_options);
     if (merge->parsed()) return hpsim::cli::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,

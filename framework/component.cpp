@@ -292,6 +292,14 @@ void Builder::sample_period(double period, double offset) {
   declaration_.sample = SamplePeriod{period, offset};
 }
 
+ObservedInputId Builder::observed_input(const std::string& name, const std::string& description) {
+  if (declaration_.sample.period <= 0.0)
+    throw std::logic_error("observed_input() needs a sample period declared first");
+  text(name, std::nullopt, description);
+  declaration_.observed_inputs.push_back(name);
+  return ObservedInputId{static_cast<int>(declaration_.observed_inputs.size()) - 1};
+}
+
 void Builder::require(bool condition, const std::string& parameter, const std::string& message) {
   if (!condition && !reader_.describing()) reader_.fail(parameter, message);
 }

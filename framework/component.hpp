@@ -47,6 +47,9 @@ struct ModeId {
 struct ZeroCrossingId {
   int index = -1;
 };
+struct ObservedInputId {
+  int index = -1;
+};
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
@@ -157,6 +160,9 @@ struct Declaration {
   std::vector<std::string> zero_crossings;
   SamplePeriod sample;
   bool time_events = false;  // next_time_event() may return a finite time
+  // Text parameters naming what another component shows ("body.az"): the values a sampled
+  // component reads at its sample hits (see Builder::observed_input).
+  std::vector<std::string> observed_inputs;
   // Pairs of ports that are one node inside the component (a chamber's many ports).
   std::vector<std::pair<int, int>> internal_connections;
 
@@ -218,6 +224,11 @@ class Builder {
   ModeId mode(const std::string& name, double initial, const std::string& description);
   ZeroCrossingId zero_crossing(const std::string& name);
   void sample_period(double period, double offset = 0.0);
+  // A required text parameter `name` naming an observable, port or variable of another
+  // component ("body.az", "front.damper.p_rebound"), resolved like an output when the
+  // netlist loads. Its value at each sample hit is Equations::observed_input(id) in
+  // on_sample(); only sampled components may declare one.
+  ObservedInputId observed_input(const std::string& name, const std::string& description);
   // Declares that next_time_event() reports discontinuities in time (steps, tables).
   void time_events() { declaration_.time_events = true; }
 
@@ -297,6 +308,10 @@ class Equations {
 
   double mode(ModeId mode) const { return modes_[mode.index]; }
 
+  // The value of an observed input (Builder::observed_input) at this sample hit.
+  double observed_input(ObservedInputId id) const { return observed_inputs_[id.index]; }
+  void set_observed_inputs(const double* values) { observed_inputs_ = values; }
+
   // True when observables are being recorded: guards the ones that cost extra work.
   bool observing() const { return observed_ != nullptr; }
   // Records an observable; free when not recording.
@@ -312,6 +327,7 @@ class Equations {
   S* residual_;
   const double* modes_;
   double* observed_;
+  const double* observed_inputs_ = nullptr;
   double settling_damping_ = 0.0;
 };
 

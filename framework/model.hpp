@@ -32,11 +32,24 @@ class ModelError : public std::runtime_error {
   std::string message_;
 };
 
+enum class OutputSource { kAcross, kObservable, kVariable };
+
+struct Output {
+  std::string name;
+  std::string unit;
+  int component = -1;
+  OutputSource source = OutputSource::kObservable;
+  int index = -1;  // port, observable or variable index
+  SourceLocation location;
+};
+
 struct ComponentInstance {
   std::string name;  // qualified: "front_left.damper"
   const ComponentType* type = nullptr;
   std::unique_ptr<Component> component;
   SourceLocation location;
+  // What each of its Declaration::observed_inputs names, resolved by the loader.
+  std::vector<Output> observed_inputs;
 };
 
 struct PortRef {
@@ -46,17 +59,6 @@ struct PortRef {
 
 struct Net {
   std::vector<PortRef> ports;
-  SourceLocation location;
-};
-
-enum class OutputSource { kAcross, kObservable, kVariable };
-
-struct Output {
-  std::string name;
-  std::string unit;
-  int component = -1;
-  OutputSource source = OutputSource::kObservable;
-  int index = -1;  // port, observable or variable index
   SourceLocation location;
 };
 

@@ -226,13 +226,17 @@ class Loader {
   void load_ports(const YAML::Node& node);
   void merge_nets_across_files(Model& model);
   void check_overrides_consumed(const Model& model);
+  // `role` names the reference in errors: "output 'az'" when empty.
   Output component_output(const std::string& name, int component, const std::string& item,
-                          const YAML::Node& target) const;
-  Output resolve_output(const std::string& name, const YAML::Node& target) const;
+                          const YAML::Node& target, const std::string& role = "") const;
+  Output resolve_output(const std::string& name, const YAML::Node& target,
+                        const std::string& role = "") const;
   // "" or a note naming the keys of a component's entry that its type does not declare.
   std::string unknown_parameters_note(const YAML::Node& entry, const ComponentType& type);
   void load_connections(const YAML::Node& node, Model& model);
   void check_signal_inputs(const Model& model);
+  // Resolves what each sampled component of this file observes (Builder::observed_input).
+  void resolve_observed_inputs(Model& model);
   void load_outputs(const YAML::Node& node, Model& model);
   void load_simulation(const YAML::Node& node, Model& model);
   // The ports a reference names: one component port, or all the ports behind a
@@ -247,6 +251,8 @@ class Loader {
   std::string prefix_;  // qualifies this file's names: "" or "front_left.damper."
   ModelParameters parameters_;
   Scope scope_;
+  // Components of this file with observed inputs, and their netlist entries.
+  std::vector<std::pair<int, YAML::Node>> observing_components_;
 };
 
 std::optional<Quantity> ModelParameters::get(std::string_view name) {
@@ -524,6 +530,7 @@ void Loader::load(const YAML::Node& root) {
   if (!root["components"]) fail(root, "the netlist has no 'components:' section");
   load_components(root["components"], model);
   load_connections(root["connections"], model);
+  resolve_observed_inputs(model);
   merge_nets_across_files(model);
   check_overrides_consumed(model);
   check_signal_inputs(model);
@@ -577,6 +584,7 @@ void Loader::load_subsystem(const YAML::Node& root,
   if (!root["components"]) fail(root, "the subsystem has no 'components:' section");
   load_components(root["components"], context_.model);
   load_connections(root["connections"], context_.model);
+  resolve_observed_inputs(context_.model);
   load_ports(root["ports"]);
   if (const YAML::Node outputs = root["outputs"]) {
     if (!outputs.IsMap())
@@ -775,7 +783,7 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     }
     const std::string qualified = prefix_ + name;
     NetlistParameterReader reader(*this, model, qualified, type_name, entry);
-    ComponentInstance instance{qualified, type, nullptr, where(it->first)};
+    ComponentInstance instance{qualified, type, nullptr, where(it->first), {}};
     try {
       instance.component = construct_component(*type, reader);
     } catch (const ModelError& error) {
@@ -796,6 +804,8 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
       }
     }
     scope_.components[name] = static_cast<int>(model.components.size());
+    if (!declaration.observed_inputs.empty())
+      observing_components_.emplace_back(static_cast<int>(model.components.size()), entry);
     model.components.push_back(std::move(instance));
   }
 }
@@ -1114,6 +1124,22 @@ void Loader::check_signal_inputs(const Model& model) {
   }
 }
 
+void Loader::resolve_observed_inputs(Model& model) {
+  for (const auto& [index, entry] : observing_components_) {
+    ComponentInstance& instance = model.components[index];
+    for (const std::string& parameter : instance.component->declaration().observed_inputs) {
+      Output source =
+          resolve_output(parameter, entry[parameter],
+                         fmt::format("component '{}': parameter '{}'", instance.name, parameter));
+      if (source.component == index) {
+        fail(entry[parameter], fmt::format("component '{}': '{}' names the component itself",
+                                           instance.name, parameter));
+      }
+      instance.observed_inputs.push_back(std::move(source));
+    }
+  }
+}
+
 void Loader::load_outputs(const YAML::Node& node, Model& model) {
   std::vector<std::pair<std::string, YAML::Node>> requests;
   if (!node) {
@@ -1150,26 +1176,26 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
 
 // "component.item" in this file, "instance.output" of a subsystem (its named output), or a
 // path into it ("front_left.damper.p_rebound").
-Output Loader::resolve_output(const std::string& name, const YAML::Node& target) const {
-  if (!target.IsScalar())
-    fail(target, fmt::format("output '{}' must name 'component.observable'", name));
+Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
+                              const std::string& role_text) const {
+  const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
+  if (!target.IsScalar()) fail(target, fmt::format("{} must name 'component.observable'", role));
   const std::string text = target.Scalar();
   const Scope* scope = &scope_;
   std::string rest = text;
   while (true) {
     const std::size_t dot = rest.find('.');
     if (dot == std::string::npos) {
-      fail(target,
-           fmt::format("output '{}': '{}' is not of the form 'component.name'", name, text));
+      fail(target, fmt::format("{}: '{}' is not of the form 'component.name'", role, text));
     }
     const std::string head = rest.substr(0, dot);
     const std::string tail = rest.substr(dot + 1);
     if (auto local = scope->components.find(head); local != scope->components.end()) {
-      return component_output(name, local->second, tail, target);
+      return component_output(name, local->second, tail, target, role);
     }
     auto sub = scope->subsystems.find(head);
     if (sub == scope->subsystems.end()) {
-      fail(target, fmt::format("output '{}': unknown component '{}' in '{}'", name, head, text));
+      fail(target, fmt::format("{}: unknown component '{}' in '{}'", role, head, text));
     }
     const Scope& inner = *sub->second;
     if (tail.find('.') == std::string::npos && inner.components.count(tail) == 0) {
@@ -1177,9 +1203,8 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target)
       if (found == inner.outputs.end()) {
         std::vector<std::string> available;
         for (const auto& [output_name, output] : inner.outputs) available.push_back(output_name);
-        fail(target,
-             fmt::format("output '{}': subsystem '{}' ({}) has no output '{}' (outputs: {})", name,
-                         head, inner.file, tail, join(available)));
+        fail(target, fmt::format("{}: subsystem '{}' ({}) has no output '{}' (outputs: {})", role,
+                                 head, inner.file, tail, join(available)));
       }
       Output output = found->second;
       output.name = name;
@@ -1192,7 +1217,8 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target)
 }
 
 Output Loader::component_output(const std::string& name, int index, const std::string& item,
-                                const YAML::Node& target) const {
+                                const YAML::Node& target, const std::string& role_text) const {
+  const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
   const Model& model = context_.model;
   const Declaration& declaration = model.components[index].component->declaration();
   Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
@@ -1214,9 +1240,9 @@ Output Loader::component_output(const std::string& name, int index, const std::s
     for (const auto& spec : declaration.observables) available.push_back(spec.name);
     for (const auto& spec : declaration.ports) available.push_back(spec.name);
     for (const auto& spec : declaration.variables) available.push_back(spec.name);
-    fail(target, fmt::format("output '{}': component '{}' ({}) has no observable, port or "
+    fail(target, fmt::format("{}: component '{}' ({}) has no observable, port or "
                              "variable '{}' (available: {})",
-                             name, model.components[index].name, model.components[index].type->name,
+                             role, model.components[index].name, model.components[index].type->name,
                              item, join(available)));
   }
   return output;

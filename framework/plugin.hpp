@@ -11,7 +11,7 @@
 #include <vector>
 
 // Bumped whenever the component API changes incompatibly.
-#define HPSIM_PLUGIN_ABI_VERSION 2
+#define HPSIM_PLUGIN_ABI_VERSION 3
 
 #define HPSIM_PLUGIN(plugin_name)                                                     \
   extern "C" __attribute__((visibility("default"))) int hpsim_plugin_abi_version() {  \

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "framework/local_jacobian.hpp"
@@ -15,6 +16,60 @@ System::System(const Model& model) : model_(model) {
   build_slots();
   build_pattern();
   find_damped_velocities();
+  rank_sampled_components();
+}
+
+void System::rank_sampled_components() {
+  const auto& components = model_.components;
+  std::vector<std::vector<int>> readers(nets_.size()), driven(components.size());
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    const auto& ports = components[c].component->declaration().ports;
+    for (std::size_t p = 0; p < ports.size(); ++p) {
+      const int net = port_nets_[c][p];
+      if (net < 0) continue;
+      if (ports[p].direction == PortDirection::kInput) readers[net].push_back(static_cast<int>(c));
+      if (ports[p].direction == PortDirection::kOutput) driven[c].push_back(net);
+    }
+  }
+  auto sampled = [&](int c) { return components[c].component->declaration().sample.period > 0; };
+  // upstream[r]: the sampled components whose outputs reach sampled component r.
+  std::vector<std::vector<int>> upstream(components.size());
+  for (std::size_t s = 0; s < components.size(); ++s) {
+    if (!sampled(static_cast<int>(s))) continue;
+    std::vector<bool> seen(components.size(), false);
+    std::vector<int> pending{static_cast<int>(s)};
+    seen[s] = true;
+    while (!pending.empty()) {
+      const int c = pending.back();
+      pending.pop_back();
+      for (int net : driven[c]) {
+        for (int reader : readers[net]) {
+          if (seen[reader]) continue;
+          seen[reader] = true;
+          if (sampled(reader)) {
+            upstream[reader].push_back(static_cast<int>(s));
+          } else {
+            pending.push_back(reader);
+          }
+        }
+      }
+    }
+  }
+  // Longest path from a source; an edge back into a component being ranked closes a
+  // cycle and is ignored.
+  sample_rank_.assign(components.size(), -1);
+  std::vector<bool> on_path(components.size(), false);
+  std::function<int(int)> rank_of = [&](int c) {
+    if (sample_rank_[c] >= 0) return sample_rank_[c];
+    on_path[c] = true;
+    int rank = 0;
+    for (int s : upstream[c]) {
+      if (!on_path[s]) rank = std::max(rank, rank_of(s) + 1);
+    }
+    on_path[c] = false;
+    return sample_rank_[c] = rank;
+  };
+  for (std::size_t c = 0; c < components.size(); ++c) rank_of(static_cast<int>(c));
 }
 
 void System::build_nets() {
@@ -442,15 +497,52 @@ std::string System::zero_crossing_name(int index) const {
   return "?";
 }
 
-void System::run_samples(const SampleGroup& group, double t, const double* y, const double* yp) {
-  for (int c : group.components) {
+void System::run_samples(const std::vector<int>& components, double t, const double* y,
+                         const double* yp) {
+  for (int c : components) {
     const Slot& slot = slots_[c];
+    const auto& sources = slot.instance->observed_inputs;
+    observed_inputs_.resize(sources.size());
+    for (std::size_t i = 0; i < sources.size(); ++i)
+      observed_inputs_[i] = output_value(sources[i], t, y, yp);
     gather(slot, y, yp);
-    const LocalState state = local_state(slot, t);
+    LocalState state = local_state(slot, t);
+    state.set_observed_inputs(observed_inputs_.data());
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset,
                                   slot.instance->component->declaration().modes.size()));
     slot.instance->component->on_sample(state, modes);
   }
+}
+
+int System::output_unknown(const Output& source) const {
+  const Slot& slot = slots_[source.component];
+  switch (source.source) {
+    case OutputSource::kAcross:
+      return slot.port_net[source.index];
+    case OutputSource::kVariable:
+      return slot.global_var[slot.layout.num_port_vars + source.index];
+    case OutputSource::kObservable:
+      break;
+  }
+  return -1;
+}
+
+double System::output_value(const Output& source, double t, const double* y, const double* yp) {
+  if (source.source == OutputSource::kObservable) {
+    evaluate_observables(slots_[source.component], t, y, yp);
+    return local_observed_[source.index];
+  }
+  const int unknown = output_unknown(source);
+  return unknown >= 0 ? y[unknown] : 0.0;  // an unconnected optional input reads 0
+}
+
+void System::evaluate_observables(const Slot& slot, double t, const double* y, const double* yp) {
+  std::fill(local_observed_.begin(), local_observed_.end(), std::nan(""));
+  std::fill(local_r_.begin(), local_r_.end(), 0.0);
+  gather(slot, y, yp);
+  Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
+                              modes_.data() + slot.mode_offset, local_observed_.data());
+  slot.instance->component->evaluate(equations);
 }
 
 double System::next_time_event(double t) const {
@@ -467,13 +559,7 @@ void System::outputs(double t, const double* y, const double* yp, double* values
     }
   }
   for (int c : observed_components_) {
-    const Slot& slot = slots_[c];
-    std::fill(local_observed_.begin(), local_observed_.end(), std::nan(""));
-    std::fill(local_r_.begin(), local_r_.end(), 0.0);
-    gather(slot, y, yp);
-    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
-                                modes_.data() + slot.mode_offset, local_observed_.data());
-    slot.instance->component->evaluate(equations);
+    evaluate_observables(slots_[c], t, y, yp);
     for (int o : outputs_by_component_[c]) values[o] = local_observed_[model_.outputs[o].index];
   }
 }

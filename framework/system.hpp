@@ -77,7 +77,13 @@ class System {
     std::vector<int> components;  // in netlist order
   };
   const std::vector<SampleGroup>& sample_groups() const { return sample_groups_; }
-  void run_samples(const SampleGroup& group, double t, const double* y, const double* yp);
+  // The order of sampled components at one instant: a component reading (through
+  // continuous signal blocks) what another sampled component outputs has a higher rank,
+  // and runs after the solver has made the signals consistent with the lower ranks'
+  // new outputs. In a cycle of sampled components the first in netlist order runs first.
+  int sample_rank(int component) const { return sample_rank_[component]; }
+  // Runs on_sample() of `components`, in the given order, with their observed inputs.
+  void run_samples(const std::vector<int>& components, double t, const double* y, const double* yp);
   double next_time_event(double t) const;
 
   // Settling (a pseudo-transient towards rest): while on, every component sees the time
@@ -91,6 +97,11 @@ class System {
 
   // Values of the model's outputs at (t, y, y').
   void outputs(double t, const double* y, const double* yp, double* values);
+  // The value of one output (or observed input) at (t, y, y').
+  double output_value(const Output& source, double t, const double* y, const double* yp);
+  // The unknown behind an across or variable output; -1 for an observable (or an
+  // unconnected optional input).
+  int output_unknown(const Output& source) const;
 
  private:
   struct Slot {
@@ -112,6 +123,11 @@ class System {
   void build_slots();
   void build_pattern();
   void find_damped_velocities();
+  void rank_sampled_components();
+  // Evaluates the component in `slot` at (t, y, y') with its observables recorded into
+  // local_observed_.
+  void evaluate_observables(const Slot& slot, double t, const double* y, const double* yp);
+
   void gather(const Slot& slot, const double* y, const double* yp);
   LocalState local_state(const Slot& slot, double t);
   template <class D>
@@ -138,6 +154,8 @@ class System {
   std::vector<std::int64_t> damped_position_;  // their diagonal's place in the CSC values
   std::vector<std::int64_t> column_starts_, row_indices_;
   std::vector<double> modes_;
+  std::vector<int> sample_rank_;         // per component; 0 for those not sampled
+  std::vector<double> observed_inputs_;  // one sampled component's, at its hit
   int num_zero_crossings_ = 0;
   std::vector<SampleGroup> sample_groups_;
   std::vector<std::vector<int>> outputs_by_component_;

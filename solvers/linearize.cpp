@@ -1,9 +1,14 @@
 #include "solvers/linearize.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
+#include <stdexcept>
 
 namespace hpsim {
 
@@ -25,8 +30,26 @@ Eigen::MatrixXd dense_jacobian(System& system, double t, const std::vector<doubl
 
 std::vector<Mode> linear_modes(System& system, double t, const std::vector<double>& y,
                                const std::vector<double>& yp) {
-  const Eigen::MatrixXd stiffness = dense_jacobian(system, t, y, yp, 0.0);
-  const Eigen::MatrixXd inertia = dense_jacobian(system, t, y, yp, 1.0) - stiffness;
+  Eigen::MatrixXd stiffness = dense_jacobian(system, t, y, yp, 0.0);
+  Eigen::MatrixXd inertia = dense_jacobian(system, t, y, yp, 1.0) - stiffness;
+  // Equilibrating rows and columns of the pencil leaves its eigenvalues as they are but
+  // lets QZ resolve a compliance of 1e-13 next to a mass of 1e4.
+  const int n = system.size();
+  Eigen::VectorXd row_scale(n), column_scale(n);
+  for (int i = 0; i < n; ++i) {
+    const double largest =
+        std::max(stiffness.row(i).cwiseAbs().maxCoeff(), inertia.row(i).cwiseAbs().maxCoeff());
+    row_scale(i) = largest > 0.0 ? 1.0 / largest : 1.0;
+  }
+  stiffness = row_scale.asDiagonal() * stiffness;
+  inertia = row_scale.asDiagonal() * inertia;
+  for (int j = 0; j < n; ++j) {
+    const double largest =
+        std::max(stiffness.col(j).cwiseAbs().maxCoeff(), inertia.col(j).cwiseAbs().maxCoeff());
+    column_scale(j) = largest > 0.0 ? 1.0 / largest : 1.0;
+  }
+  stiffness = stiffness * column_scale.asDiagonal();
+  inertia = inertia * column_scale.asDiagonal();
   Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> solver(-stiffness, inertia, true);
   std::vector<Mode> modes;
   const auto& alphas = solver.alphas();
@@ -45,7 +68,7 @@ std::vector<Mode> linear_modes(System& system, double t, const std::vector<doubl
     double largest = 0.0;
     for (int k = 0; k < system.size(); ++k) {
       if (system.differential()[k] < 0.5) continue;  // states only: forces follow them
-      const double weight = std::abs(vectors(k, i)) / system.nominal()[k];
+      const double weight = std::abs(vectors(k, i)) * column_scale(k) / system.nominal()[k];
       weights.emplace_back(weight, k);
       largest = std::max(largest, weight);
     }
@@ -59,6 +82,152 @@ std::vector<Mode> linear_modes(System& system, double t, const std::vector<doubl
   std::sort(modes.begin(), modes.end(),
             [](const Mode& a, const Mode& b) { return a.frequency < b.frequency; });
   return modes;
+}
+
+StateSpaceModel linear_state_space(System& system, double t, const std::vector<double>& y,
+                                   const std::vector<double>& yp,
+                                   const std::vector<int>& input_nets,
+                                   const std::vector<Output>& outputs) {
+  const int n = system.size();
+  std::vector<int> input_of(n, -1);
+  for (std::size_t i = 0; i < input_nets.size(); ++i) {
+    const int net = input_nets[i];
+    if (net < 0 || net >= system.num_nets() || system.net_domain(net) != Domain::kSignal)
+      throw std::invalid_argument("an input must be a signal net");
+    input_of[net] = static_cast<int>(i);
+  }
+  const Eigen::MatrixXd stiffness = dense_jacobian(system, t, y, yp, 0.0);
+  const Eigen::MatrixXd inertia = dense_jacobian(system, t, y, yp, 1.0) - stiffness;
+  for (int k = 0; k < n; ++k) {
+    if (system.differential()[k] < 0.5 && inertia.col(k).cwiseAbs().maxCoeff() > 0.0) {
+      throw std::invalid_argument(fmt::format(
+          "the DAE is not index 1 at this point: the equations use the rate of '{}', which is "
+          "algebraic (its value is imposed or follows from other unknowns)",
+          system.variable_name(k)));
+    }
+  }
+  // A differential unknown whose rate no equation uses at this point (a node whose only
+  // storage, an accumulator, is empty) is algebraic here. One that no equation fixes at
+  // all (that node with its valves shut too) leaves a zero row and a zero column: it is
+  // held at its operating value, and the pair is dropped.
+  auto column_is_zero = [&](int k) {
+    return inertia.col(k).cwiseAbs().maxCoeff() == 0.0 &&
+           stiffness.col(k).cwiseAbs().maxCoeff() == 0.0;
+  };
+  std::vector<int> states, algebraic, rows;
+  std::vector<bool> held(n, false);
+  for (int k = 0; k < n; ++k) {
+    if (input_of[k] >= 0) continue;
+    const bool stores = inertia.col(k).cwiseAbs().maxCoeff() > 0.0;
+    if (!stores && column_is_zero(k)) {
+      held[k] = true;
+      continue;
+    }
+    (stores ? states : algebraic).push_back(k);
+  }
+  // A signal net's row is its driver's equation: an input's is dropped.
+  for (int k = 0; k < n; ++k) {
+    if (input_of[k] >= 0) continue;
+    const bool empty = inertia.row(k).cwiseAbs().maxCoeff() == 0.0 &&
+                       stiffness.row(k).cwiseAbs().maxCoeff() == 0.0;
+    if (!empty) rows.push_back(k);
+  }
+  const auto r = static_cast<Eigen::Index>(states.size() + algebraic.size());
+  if (static_cast<Eigen::Index>(rows.size()) != r) {
+    throw std::invalid_argument(fmt::format(
+        "the DAE is not index 1 at this point: {} equations for {} unknowns once the unknowns "
+        "no equation uses are set aside (a structurally singular system)",
+        rows.size(), r));
+  }
+  const auto nx = static_cast<Eigen::Index>(states.size());
+  const auto nu = static_cast<Eigen::Index>(input_nets.size());
+  Eigen::MatrixXd lhs(r, r), rhs(r, nx + nu);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    for (Eigen::Index j = 0; j < nx; ++j) {
+      lhs(i, j) = inertia(rows[i], states[j]);
+      rhs(i, j) = -stiffness(rows[i], states[j]);
+    }
+    for (Eigen::Index j = nx; j < r; ++j) lhs(i, j) = stiffness(rows[i], algebraic[j - nx]);
+    for (Eigen::Index j = 0; j < nu; ++j) rhs(i, nx + j) = -stiffness(rows[i], input_nets[j]);
+  }
+  // Equilibrated first: a pressure node's compliance (1e-13 m^3/Pa) next to a mass
+  // (1e4 kg) must not read as a zero pivot.
+  Eigen::VectorXd row_scale(r), column_scale(r);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const double largest = lhs.row(i).cwiseAbs().maxCoeff();
+    row_scale(i) = largest > 0.0 ? 1.0 / largest : 1.0;
+  }
+  lhs = row_scale.asDiagonal() * lhs;
+  for (Eigen::Index j = 0; j < r; ++j) {
+    const double largest = lhs.col(j).cwiseAbs().maxCoeff();
+    column_scale(j) = largest > 0.0 ? 1.0 / largest : 1.0;
+  }
+  lhs = lhs * column_scale.asDiagonal();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(lhs);
+  if (lu.rank() < r) {
+    // The unknowns a null vector moves most are the ones left undetermined.
+    const Eigen::VectorXd free = lu.kernel().col(0);
+    std::vector<int> order(static_cast<std::size_t>(r));
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return std::fabs(free(a)) > std::fabs(free(b)); });
+    std::vector<std::string> names;
+    for (int j : order) {
+      if (names.size() == 4 || std::fabs(free(j)) < 1e-6 * std::fabs(free(order[0]))) break;
+      names.push_back(j < nx ? "rate of " + system.variable_name(states[j])
+                             : system.variable_name(algebraic[j - nx]));
+    }
+    throw std::invalid_argument(fmt::format(
+        "the DAE is not index 1 at this point: [dF/dx', dF/dz] has rank {} of {}, so the "
+        "algebraic unknowns are not fixed by the states and inputs (a constraint between "
+        "states, or a structurally singular system); undetermined: {}",
+        lu.rank(), r, fmt::join(names, "; ")));
+  }
+  // Each unknown y_k and rate y'_k as a linear function of [x; u].
+  const Eigen::MatrixXd solution =
+      column_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs);
+  Eigen::MatrixXd value_map = Eigen::MatrixXd::Zero(n, nx + nu);
+  Eigen::MatrixXd rate_map = Eigen::MatrixXd::Zero(n, nx + nu);
+  for (Eigen::Index j = 0; j < nx; ++j) {
+    value_map(states[j], j) = 1.0;
+    rate_map.row(states[j]) = solution.row(j);
+  }
+  for (Eigen::Index j = nx; j < r; ++j) value_map.row(algebraic[j - nx]) = solution.row(j);
+  for (Eigen::Index j = 0; j < nu; ++j) value_map(input_nets[j], nx + j) = 1.0;
+
+  StateSpaceModel model;
+  model.A = solution.topLeftCorner(nx, nx);
+  model.B = solution.topRightCorner(nx, nu);
+  model.C.resize(static_cast<Eigen::Index>(outputs.size()), nx);
+  model.D.resize(static_cast<Eigen::Index>(outputs.size()), nu);
+  for (int k : states) model.states.push_back(system.variable_name(k));
+  for (int net : input_nets) model.inputs.push_back(system.variable_name(net));
+  std::vector<double> y_probe = y, yp_probe = yp;
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    model.outputs.push_back(outputs[o].name);
+    Eigen::RowVectorXd gain;
+    if (const int unknown = system.output_unknown(outputs[o]); unknown >= 0) {
+      gain = value_map.row(unknown);
+    } else {
+      gain = Eigen::RowVectorXd::Zero(nx + nu);
+      for (int k = 0; k < n; ++k) {
+        const double step = 1e-6 * std::max(std::fabs(y[k]), system.nominal()[k]);
+        for (auto* probe : {&y_probe, &yp_probe}) {
+          const double saved = (*probe)[k];
+          (*probe)[k] = saved + step;
+          const double above = system.output_value(outputs[o], t, y_probe.data(), yp_probe.data());
+          (*probe)[k] = saved - step;
+          const double below = system.output_value(outputs[o], t, y_probe.data(), yp_probe.data());
+          (*probe)[k] = saved;
+          const double slope = (above - below) / (2.0 * step);
+          if (slope != 0.0) gain += slope * (probe == &y_probe ? value_map : rate_map).row(k);
+        }
+      }
+    }
+    model.C.row(static_cast<Eigen::Index>(o)) = gain.head(nx);
+    model.D.row(static_cast<Eigen::Index>(o)) = gain.tail(nu);
+  }
+  return model;
 }
 
 }  // namespace hpsim

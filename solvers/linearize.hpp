@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/state_space.hpp"
 #include "framework/system.hpp"
 
 namespace hpsim {
@@ -26,5 +27,21 @@ struct Mode {
 // Modes sorted by natural frequency; for a complex pair only the one with Im > 0.
 std::vector<Mode> linear_modes(System& system, double t, const std::vector<double>& y,
                                const std::vector<double>& yp);
+
+// The state-space model of small motions about (t, y, y'), with the algebraic unknowns
+// eliminated. Each input is a signal net (named by the output port of the component that
+// drives it): its driver's equation is dropped and its value becomes u. With the
+// remaining unknowns split into states x (differential) and algebraic z, and rows r,
+//   E_x dx/dt + J_x x + J_z z + J_u u = 0   =>   [E_x  J_z] [dx/dt; z] = -J_x x - J_u u,
+// which is solvable for [dx/dt; z] exactly when the DAE is index 1 there; its first rows
+// give A and B. An output that is a state or an algebraic unknown reads its row; an
+// observable h(y, y') is differentiated by central differences and chained through
+// dy/d(x, u) and dy'/d(x, u) (dy'/dt of an algebraic unknown taken as 0).
+// Throws std::invalid_argument for a singular [E_x  J_z] (index > 1, or a structurally
+// singular system) or an input that is not a signal net.
+StateSpaceModel linear_state_space(System& system, double t, const std::vector<double>& y,
+                                   const std::vector<double>& yp,
+                                   const std::vector<int>& input_nets,
+                                   const std::vector<Output>& outputs);
 
 }  // namespace hpsim

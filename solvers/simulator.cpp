@@ -264,9 +264,10 @@ class Integrator {
                                       found.data());
         ++statistics_.zero_crossing_events;
         restart(t, t + interval);
-      } else if (same_time(t, t_stop) && !same_time(t, t_end)) {
-        fire_samples(t, next_sample, sample_time, same_time);
-        restart(t, t + interval);
+      } else if (same_time(t, t_stop)) {
+        // A sample hit at t_end runs too, so the last output row shows what it held.
+        const bool fired = fire_samples(t, next_sample, sample_time, same_time);
+        if (!same_time(t, t_end) || fired) restart(t, t + interval);
       }
       // Outputs at an event instant show the values after it (right-continuous).
       if (same_time(t, t_output)) {
@@ -283,19 +284,32 @@ class Integrator {
     if (flag < 0) fail(flag, call);
   }
 
+  // Runs the sampled components due at t, rank by rank (System::sample_rank): before a
+  // rank runs, the signals are made consistent with what the ranks before it output.
   template <class SampleTime, class SameTime>
   bool fire_samples(double t, std::vector<long long>& next_sample, SampleTime sample_time,
                     SameTime same_time) {
-    bool fired = false;
+    std::vector<int> due;
     for (std::size_t g = 0; g < next_sample.size(); ++g) {
       if (!same_time(sample_time(g), t)) continue;
-      system_.run_samples(system_.sample_groups()[g], t, N_VGetArrayPointer(y_),
-                          N_VGetArrayPointer(yp_));
+      const auto& members = system_.sample_groups()[g].components;
+      due.insert(due.end(), members.begin(), members.end());
       ++next_sample[g];
       ++statistics_.sample_hits;
-      fired = true;
     }
-    return fired;
+    if (due.empty()) return false;
+    std::stable_sort(due.begin(), due.end(),
+                     [&](int a, int b) { return system_.sample_rank(a) < system_.sample_rank(b); });
+    for (auto first = due.begin(); first != due.end();) {
+      const int rank = system_.sample_rank(*first);
+      const auto last =
+          std::find_if(first, due.end(), [&](int c) { return system_.sample_rank(c) != rank; });
+      if (first != due.begin()) restart(t, t + settings_.output_interval);
+      system_.run_samples(std::vector<int>(first, last), t, N_VGetArrayPointer(y_),
+                          N_VGetArrayPointer(yp_));
+      first = last;
+    }
+    return true;
   }
 
   // A damped pseudo-transient at frozen time t0 until the mechanical velocities have died

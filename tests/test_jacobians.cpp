@@ -30,6 +30,7 @@ const std::map<std::string, std::vector<Variant>>& variants() {
         {{{"kind", "step"}, {"height", "0.1 m"}, {"time", "0.2 s"}, {"rise_time", "1 s"}}},
         {{{"kind", "table"}, {"times", "[0, 1, 2]"}, {"values", "[0, 0.3, 0.1]"}}}}},
       {"signal.relay", {{{{"on_threshold", "1"}, {"off_threshold", "-1"}}}}},
+      {"signal.saturation", {{{{"lower", "-0.5"}, {"upper", "0.5"}}}}},
       {"signal.table", {{{{"times", "[0, 1, 2]"}, {"values", "[0, 2, -1]"}}}}},
       {"hydraulic.turbulent_orifice",
        {{{{"diameter", "1 mm"}}}, {{{"diameter", "1 mm"}, {"transition_pressure", "10 Pa"}}}}},

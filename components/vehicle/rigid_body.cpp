@@ -105,6 +105,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
         point.force[a] = b.algebraic(fmt::format("f{}", name), "N", 0.0, 1e3,
                                      fmt::format("force the net applies at {}", name));
       }
+      point.vertical_acceleration = b.observable(
+          fmt::format("az{}", k + 1), "m/s^2",
+          fmt::format("inertial acceleration of attachment {} along port z{}", k + 1, k + 1));
       points_.push_back(point);
     }
     const char* accelerations[3] = {"ax", "ay", "az"};
@@ -199,6 +202,20 @@ class RigidBody final : public ComponentBase<RigidBody> {
       const S kinetic = 0.5 * horizontal_mass_ * (u * u + v * v) + 0.5 * mass_ * w * w +
                         0.5 * (ixx * p * p + iyy * q * q + izz * r * r) - ixz * p * r;
       x.observe(energy_, kinetic + mass_ * gravity_ * x.value(position_[2]));
+      // a_k = a + omega' x r_k + omega x (omega x r_k), along the port's direction.
+      const S omega[3] = {p, q, r}, omega_rate[3] = {dp, dq, dr};
+      for (const Point& point : points_) {
+        const double* o = point.offset.data();
+        const S spin[3] = {q * o[2] - r * o[1], r * o[0] - p * o[2], p * o[1] - q * o[0]};
+        S along = S(0.0);
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3, k = (i + 2) % 3;
+          const S tangential = omega_rate[j] * o[k] - omega_rate[k] * o[j];
+          const S centripetal = omega[j] * spin[k] - omega[k] * spin[j];
+          along += z_direction[i] * (acceleration[i] + tangential + centripetal);
+        }
+        x.observe(point.vertical_acceleration, along);
+      }
     }
   }
 
@@ -207,6 +224,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
     std::array<double, 3> offset{};
     PortId port[3];
     VarId force[3];
+    ObservableId vertical_acceleration;
   };
 
   double mass_ = 0.0, horizontal_mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
