@@ -60,12 +60,12 @@ simulation: {t_end: 2 s, output_interval: 25 ms, rtol: 1e-9, atol: 1e-10}
 
 TEST(SampleHits, ZeroOrderHoldHoldsTheSampleUntilTheNextHit) {
   const EventRun run = simulate_text(kSampledSine);
-  EXPECT_EQ(run.statistics.sample_hits, 20);  // t = 0, 0.1, ..., 1.9 (t_end is not sampled)
+  EXPECT_EQ(run.statistics.sample_hits, 21);  // t = 0, 0.1, ..., 2 (t_end is sampled too)
   const double omega = 2.0 * M_PI * 0.5;
   for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
     const double t = run.recorder.times[i];
     const long k = static_cast<long>(std::floor(t / 0.1 + 1e-9));
-    const long hit = std::min(k, 19L);
+    const long hit = std::min(k, 20L);
     EXPECT_NEAR(run.recorder.rows[i][0], std::sin(omega * 0.1 * hit), 1e-9) << "t = " << t;
     double integral = 0.0;
     for (long j = 0; j < k && j < 20; ++j) integral += 0.1 * std::sin(omega * 0.1 * j);
