@@ -20,6 +20,8 @@
 #include "framework/state_space.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
+#include "framework/csv_table.hpp"
+#include "solvers/identify.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
 
@@ -265,6 +267,78 @@ int command_linearize(const std::string& model_path, const LoadOptions& load_opt
   return 0;
 }
 
+struct IdentifyOptions {
+  std::string csv;
+  std::string input, output;
+  int na = 0, nb = 0, delay = 1;  // na = 0: chosen by validation fit up to max_order
+  int max_order = 8;
+  std::string noise = "output_error";
+  std::string save;
+};
+
+// A discrete SISO model of `output` driven by `input` from a run's CSV, uniform in time.
+int command_identify(const IdentifyOptions& options) {
+  const hpsim::CsvTable table = hpsim::read_csv(options.csv);
+  const std::vector<double>& time = table.column("time");
+  const std::vector<double>& input = table.column(options.input);
+  const std::vector<double>& output = table.column(options.output);
+  if (time.size() < 3) throw std::runtime_error(options.csv + ": too few rows to identify from");
+  const double step = time[1] - time[0];
+  for (std::size_t i = 1; i < time.size(); ++i) {
+    if (std::fabs(time[i] - time[i - 1] - step) > 1e-9 * std::max(1.0, std::fabs(time[i]))) {
+      throw std::runtime_error(fmt::format(
+          "{}: rows are not evenly spaced in time (row {} is {:g} s after the one before, row 2 "
+          "{:g} s): run with a fixed output_interval",
+          options.csv, i + 2, time[i] - time[i - 1], step));
+    }
+  }
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(input.data(), input.size());
+  const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(output.data(), output.size());
+  const hpsim::ArxNoise noise = options.noise == "equation_error" ? hpsim::ArxNoise::equation_error
+                                                                   : hpsim::ArxNoise::output_error;
+  hpsim::Identification found;
+  if (options.na > 0) {
+    found = hpsim::identify_arx(u, y, step, {options.na, options.nb > 0 ? options.nb : options.na,
+                                             options.delay},
+                                noise);
+  } else {
+    hpsim::ArxOrderSearch search;
+    search.max_order = options.max_order;
+    search.delay = options.delay;
+    search.noise = noise;
+    const hpsim::ArxOrderSelection selection = hpsim::select_arx_orders(u, y, step, search);
+    found = selection.identification;
+    std::cout << "order  validation fit [%]\n";
+    for (std::size_t i = 0; i < selection.validation_fit_percent.size(); ++i)
+      std::cout << fmt::format("{:5}  {:.2f}\n", i + 1, selection.validation_fit_percent[i]);
+  }
+  hpsim::StateSpaceModel model;
+  model.discrete = true;
+  model.sample_time = step;
+  model.A = found.model.A;
+  model.B = found.model.B;
+  model.C = found.model.C;
+  model.D = found.model.D;
+  model.K = found.K;
+  model.inputs = {options.input};
+  model.outputs = {options.output};
+  model.fit_percent = found.fit_percent;
+  model.source = fmt::format("hpsim identify {} --input {} --output {}: ARX na = {}, nb = {}, "
+                             "delay = {}, {}",
+                             options.csv, options.input, options.output, found.a.size(),
+                             found.b.rows(), options.delay, options.noise);
+  std::cout << fmt::format(
+      "{} from {} samples at {:g} s: {} states, fit {:.2f} % (simulation), {:.2f} % (one step)"
+      "{}\n",
+      options.output, y.size(), step, model.num_states(), found.fit_percent,
+      found.one_step_fit_percent, found.converged ? "" : " (output-error iterations did not settle)");
+  if (!options.save.empty()) {
+    hpsim::write_state_space(model, options.save);
+    std::cout << fmt::format("-> {}\n", options.save);
+  }
+  return 0;
+}
+
 int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
@@ -395,6 +469,24 @@ int main(int argc, char** argv) {
                         "write A, B, C, D to this state-space file (YAML)");
   add_plugin_option(linearize);
 
+  IdentifyOptions identify_options;
+  CLI::App* identify = app.add_subcommand(
+      "identify", "a discrete state-space model of one output driven by one input, from a CSV");
+  identify->add_option("csv", identify_options.csv, "a run's CSV (evenly spaced rows)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  identify->add_option("--input", identify_options.input, "column of the input u")->required();
+  identify->add_option("--output", identify_options.output, "column of the output y")->required();
+  identify->add_option("--na", identify_options.na,
+                       "ARX order of y (0: chosen by validation fit up to --max-order)");
+  identify->add_option("--nb", identify_options.nb, "number of input coefficients (default na)");
+  identify->add_option("--delay", identify_options.delay, "input delay [samples]");
+  identify->add_option("--max-order", identify_options.max_order, "largest order tried");
+  identify->add_option("--noise", identify_options.noise,
+                       "output_error (fit the simulated output) or equation_error (plain ARX)")
+      ->check(CLI::IsMember({"output_error", "equation_error"}));
+  identify->add_option("--save", identify_options.save, "write the model to this file (YAML)");
+
   std::vector<std::string> plot_arguments;
   CLI::App* plot = app.add_subcommand(
       "plot", "figures (PNG/SVG): time, spectrum, loop, bars; see `hpsim plot --help`");
@@ -404,7 +496,7 @@ int main(int argc, char** argv) {
   // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
   const auto is_command = [&](const std::string& word) {
     for (const CLI::App* command :
-         {run, check, list, describe, loop, batch, merge, plot, linearize}) {
+         {run, check, list, describe, loop, batch, merge, plot, linearize, identify}) {
       if (command->check_name(word)) return true;
     }
     return false;
@@ -412,7 +504,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::cerr << fmt::format(
         "hpsim: error: unknown command '{}' (commands: run, check, list, "
-        "describe, loop, batch, merge, plot, linearize; see --help)\n",
+        "describe, loop, batch, merge, plot, linearize, identify; see --help)\n",
         argv[1]);
     return 2;
   }
@@ -456,6 +548,7 @@ int main(int argc, char** argv) {
     }
     if (linearize->parsed())
       return command_linearize(model_path, make_options(settings, ""), linearize_options);
+    if (identify->parsed()) return command_identify(identify_options);
     if (merge->parsed()) return hpsim::cli::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,

@@ -190,6 +190,10 @@ std::string Builder::text(const std::string& name, std::optional<std::string> de
   return read_or_default(std::move(spec), fallback).text;
 }
 
+std::string Builder::file_path(const std::string& name, const std::string& description) {
+  return reader_.resolve_path(text(name, std::nullopt, description));
+}
+
 std::vector<double> Builder::real_list(const std::string& name, const std::string& unit,
                                        std::optional<std::vector<double>> default_value,
                                        Bounds bounds, const std::string& description) {

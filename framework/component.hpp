@@ -104,6 +104,8 @@ class ParameterReader {
   // True while only collecting declarations (for `describe`): required parameters
   // then read as a placeholder and checks are skipped.
   virtual bool describing() const { return false; }
+  // A file name as the netlist gives it, made usable: relative to the netlist file.
+  virtual std::string resolve_path(const std::string& text) const { return text; }
   // Throws a located error about `parameter` (or the component when empty).
   [[noreturn]] virtual void fail(const std::string& parameter, const std::string& message) = 0;
 };
@@ -192,6 +194,8 @@ class Builder {
                      std::optional<std::string> default_value, const std::string& description);
   std::string text(const std::string& name, std::optional<std::string> default_value,
                    const std::string& description);
+  // A required file name, relative to the netlist file that gives it (absolute kept).
+  std::string file_path(const std::string& name, const std::string& description);
   // A list of reals in `unit`; empty default allowed.
   std::vector<double> real_list(const std::string& name, const std::string& unit,
                                 std::optional<std::vector<double>> default_value, Bounds bounds,

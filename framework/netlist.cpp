@@ -402,6 +402,12 @@ class NetlistParameterReader final : public ParameterReader {
 
   const Fluid& fluid() const override { return model_.fluid; }
 
+  std::string resolve_path(const std::string& text) const override {
+    const std::filesystem::path path(text);
+    if (path.is_absolute()) return text;
+    return (std::filesystem::path(loader_.file_).parent_path() / path).lexically_normal().string();
+  }
+
   [[noreturn]] void fail(const std::string& parameter, const std::string& message) override {
     SourceLocation where = loader_.where(entry_);
     if (!parameter.empty()) {
@@ -606,6 +612,9 @@ void Loader::load_ports(const YAML::Node& node) {
     const std::string name = it->first.Scalar();
     if (!is_identifier(name)) fail(it->first, fmt::format("'{}' is not a valid port name", name));
     std::vector<PortRef>& refs = scope_.ports[name];
+    // `name: ~` is a port of the interface this variant does not use (a passive damper's
+    // command): what it is wired to outside stays unconnected here.
+    if (it->second.IsNull()) continue;
     std::vector<YAML::Node> targets;
     if (it->second.IsSequence()) {
       for (const YAML::Node& target : it->second) targets.push_back(target);
@@ -1035,6 +1044,7 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
         net.ports.push_back(ref);
       }
     }
+    if (first == nullptr) continue;  // only unused subsystem ports (`port: ~`)
     if (first->domain == Domain::kSignal && driver == nullptr) {
       fail(net_node, fmt::format("signal net of '{}' has no driver (no output port)", first_name));
     }

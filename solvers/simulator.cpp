@@ -156,6 +156,12 @@ class Integrator {
     N_Vector id = N_VNew_Serial(n, context_);
     std::copy(system.differential().begin(), system.differential().end(), N_VGetArrayPointer(id));
     check(IDASetId(ida_, id), "IDASetId");
+    // Algebraic unknowns follow the states: leaving them out of the local error test
+    // (forces, signals such as a measured acceleration) keeps the step set by the states.
+    // A model without states keeps them in, or nothing would limit its step.
+    const bool has_states = std::any_of(system.differential().begin(),
+                                        system.differential().end(), [](double d) { return d > 0.5; });
+    if (has_states) check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     N_VDestroy(id);
     check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
     if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");

@@ -152,3 +152,43 @@ TEST(RigidBody, SettlesOnItsSpringsWhereTheStaticSolveIsIndeterminate) {
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+TEST(RigidBody, AttachmentAccelerationIsTheRateOfItsPortVelocity) {
+  // Heave, pitch and roll at once, with z_ports: world; az2 (observable) and a2 (signal
+  // output) against the central difference of the velocity the body imposes at z2.
+  const auto run = testing::simulate_text(R"(
+components:
+  body: {type: vehicle.rigid_body, mass: 1000 kg, inertia_xx: 200 kg*m^2, inertia_yy: 500 kg*m^2,
+         inertia_zz: 600 kg*m^2, gravity: false, points_x: [1, 1.2, -1, -1],
+         points_y: [0.5, -0.5, 0.5, -0.5], points_z: [0, -0.3, 0, 0], w0: 0.2 m/s, p0: 0.3 rad/s,
+         q0: -0.2 rad/s, r0: 0.1 rad/s, z_ports: world, acceleration_outputs: true}
+  ground: {type: translational.ground}
+  s1: {type: translational.spring, stiffness: 10000 N/m}
+  s2: {type: translational.spring, stiffness: 20000 N/m}
+  s3: {type: translational.spring, stiffness: 10000 N/m}
+  s4: {type: translational.spring, stiffness: 15000 N/m}
+connections:
+  - [ground.p, s1.a, s2.a, s3.a, s4.a]
+  - [s1.b, body.z1]
+  - [s2.b, body.z2]
+  - [s3.b, body.z3]
+  - [s4.b, body.z4]
+outputs: {v2: body.z2, az2: body.az2, a2: body.a2}
+simulation: {t_end: 1 s, output_interval: 1 ms, rtol: 1e-10, atol: 1e-12}
+)");
+  const auto v = run.column("v2"), az = run.column("az2"), signal = run.column("a2");
+  double largest = 0.0;
+  for (std::size_t i = 1; i + 1 < v.size(); ++i) {
+    const double rate = (v[i + 1] - v[i - 1]) / 2e-3;
+    EXPECT_NEAR(az[i], rate, 2e-3 * 5.0) << "row " << i;  // O(h^2) difference error
+    EXPECT_NEAR(signal[i], az[i], 1e-6);  // a solved unknown against interpolated rates
+    largest = std::max(largest, std::fabs(az[i]));
+  }
+  EXPECT_GT(largest, 1.0);  // the motion is large enough to test the terms
+}
+
+}  // namespace
+}  // namespace hpsim

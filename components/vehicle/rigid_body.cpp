@@ -37,7 +37,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
       "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
       "  attachment k at r_k: ports x<k>, y<k> along the body axes and z<k> along world\n"
       "  vertical d = R^T e_Z (z_ports: world) or body z (z_ports: body, the default); each\n"
-      "  imposes d . (v + omega x r_k) on its net and applies the net's force f along d";
+      "  imposes d . (v + omega x r_k) on its net and applies the net's force f along d\n"
+      "  az<k> = d . (a + omega' x r_k + omega x (omega x r_k)), the attachment's inertial\n"
+      "  acceleration along d: an observable, and signal output a<k> if acceleration_outputs";
 
   explicit RigidBody(Builder& b) {
     mass_ = b.real("mass", "kg", std::nullopt, Bounds::positive(), "mass");
@@ -50,6 +52,9 @@ class RigidBody final : public ComponentBase<RigidBody> {
     inertia_[2] = b.real("inertia_zz", "kg*m^2", std::nullopt, Bounds::positive(), "yaw inertia");
     inertia_xz_ = b.real("inertia_xz", "kg*m^2", 0.0, Bounds::any(), "product of inertia");
     gravity_ = b.boolean("gravity", true, "weight along world -z") ? kStandardGravity : 0.0;
+    acceleration_outputs_ = b.boolean(
+        "acceleration_outputs", false,
+        "give each attachment a signal output a<k> of its acceleration az<k> (for controllers)");
     world_vertical_ports_ =
         b.choice("z_ports", {"body", "world"}, "body",
                  "direction of the z<k> ports: world vertical or body z") == "world";
@@ -108,6 +113,10 @@ class RigidBody final : public ComponentBase<RigidBody> {
       point.vertical_acceleration = b.observable(
           fmt::format("az{}", k + 1), "m/s^2",
           fmt::format("inertial acceleration of attachment {} along port z{}", k + 1, k + 1));
+      if (acceleration_outputs_) {
+        point.acceleration_output = b.signal_output(
+            fmt::format("a{}", k + 1), fmt::format("az{} as a signal [m/s^2]", k + 1));
+      }
       points_.push_back(point);
     }
     const char* accelerations[3] = {"ax", "ay", "az"};
@@ -194,14 +203,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
     x.set_residual(angle_[1], x.derivative(angle_[1]) - (q * cos_phi - r * sin_phi));
     x.set_residual(angle_[2], x.derivative(angle_[2]) - (q * sin_phi + r * cos_phi) / cos_theta);
     for (int i = 0; i < 3; ++i) x.set_residual(position_[i], x.derivative(position_[i]) - world[i]);
-    if (x.observing()) {
-      for (int i = 0; i < 3; ++i) x.observe(acceleration_[i], acceleration[i]);
-      x.observe(angular_acceleration_[0], dp);
-      x.observe(angular_acceleration_[1], dq);
-      x.observe(angular_acceleration_[2], dr);
-      const S kinetic = 0.5 * horizontal_mass_ * (u * u + v * v) + 0.5 * mass_ * w * w +
-                        0.5 * (ixx * p * p + iyy * q * q + izz * r * r) - ixz * p * r;
-      x.observe(energy_, kinetic + mass_ * gravity_ * x.value(position_[2]));
+    if (x.observing() || acceleration_outputs_) {
       // a_k = a + omega' x r_k + omega x (omega x r_k), along the port's direction.
       const S omega[3] = {p, q, r}, omega_rate[3] = {dp, dq, dr};
       for (const Point& point : points_) {
@@ -215,7 +217,17 @@ class RigidBody final : public ComponentBase<RigidBody> {
           along += z_direction[i] * (acceleration[i] + tangential + centripetal);
         }
         x.observe(point.vertical_acceleration, along);
+        if (acceleration_outputs_) x.set_output(point.acceleration_output, along);
       }
+    }
+    if (x.observing()) {
+      for (int i = 0; i < 3; ++i) x.observe(acceleration_[i], acceleration[i]);
+      x.observe(angular_acceleration_[0], dp);
+      x.observe(angular_acceleration_[1], dq);
+      x.observe(angular_acceleration_[2], dr);
+      const S kinetic = 0.5 * horizontal_mass_ * (u * u + v * v) + 0.5 * mass_ * w * w +
+                        0.5 * (ixx * p * p + iyy * q * q + izz * r * r) - ixz * p * r;
+      x.observe(energy_, kinetic + mass_ * gravity_ * x.value(position_[2]));
     }
   }
 
@@ -225,10 +237,11 @@ class RigidBody final : public ComponentBase<RigidBody> {
     PortId port[3];
     VarId force[3];
     ObservableId vertical_acceleration;
+    PortId acceleration_output;
   };
 
   double mass_ = 0.0, horizontal_mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
-  bool world_vertical_ports_ = false;
+  bool world_vertical_ports_ = false, acceleration_outputs_ = false;
   double inertia_[3] = {0.0, 0.0, 0.0};
   VarId velocity_[3], rate_[3], angle_[3], position_[3];
   std::vector<Point> points_;

@@ -4,6 +4,7 @@ include_parameters: parameters.yaml
 ports:
   upper: damper.rod    # to the sprung side: moves +z when the damper extends
   lower: damper.body   # to the unsprung side
+  command: ~          # passive: no valve command (the active variants use it)
 components:
   damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
            stroke: $stroke, dead_volume_rebound: $dead_volume, dead_volume_compression: $dead_volume,

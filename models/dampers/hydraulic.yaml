@@ -7,6 +7,7 @@ include_parameters: parameters.yaml
 ports:
   upper: damper.rod    # to the sprung side: moves +z when the damper extends
   lower: damper.body   # to the unsprung side
+  command: ~          # passive: no valve command (the active variants use it)
 components:
   damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
            through_rod: true, stroke: $stroke, dead_volume_rebound: $dead_volume,

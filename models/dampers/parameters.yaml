@@ -14,3 +14,10 @@ accumulator_pressure: 7 MPa       # paper: P_LL, P_LU
 gamma: 1.4                        # adiabatic gas at ride frequencies
 cracking_pressure: 0.5 MPa        # paper: P_crack,i
 check_valve_gradient: 1 L/min/bar # paper: grad_i
+# Active damper (models/dampers/active_proposed_hpd.yaml): a 4/3 servo valve between a
+# supply, a tank and the two chambers; sources in docs/reproduction.md ("Active damper").
+supply_pressure: 14 MPa           # chosen: twice the chamber pressure, so that a closed
+                                  # valve's leakage holds the chambers near 7 MPa
+valve_area: 2.3 mm^2              # chosen: 12 L/min (the paper's pump) at 7 MPa across an edge
+valve_frequency: 100 rad/s        # Hopsan's servo-valve default (REFERENCE.md)
+valve_damping: 0.8                # paper: control valve damping ratio

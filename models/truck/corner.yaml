@@ -1,9 +1,12 @@
 # One corner of the truck: the suspension spring and damper between the body's mount and
-# the wheel. `damper` names a file of ../dampers/ (proposed_hpd, hydraulic, ...).
+# the wheel. `damper` names a file of ../dampers/ (proposed_hpd, hydraulic, ...), and
+# `controller` one of ../controllers/ (none, pid, mpc) that drives an active damper's
+# valve from the mount's measured vertical acceleration.
 subsystem: truck_corner
 include_parameters: parameters.yaml
 parameters:
   damper: proposed_hpd
+  controller: none
   k_s: 74000 N/m
   spring_preload: 0 N   # spring force at zero deflection (negative: pushing the body up)
   delay: 0 s
@@ -14,9 +17,11 @@ ports:
   y: wheel.y
   steer: wheel.steer
   drive: wheel.drive
+  acceleration: controller.measurement   # the body's vertical acceleration at the mount
 components:
   spring: {type: translational.spring, stiffness: $k_s, preload: $spring_preload}
   damper: {subsystem: ../dampers/$damper.yaml}
+  controller: {subsystem: ../controllers/$controller.yaml}
   # Subsystems do not inherit parameters: everything the wheel uses is passed down.
   wheel: {subsystem: wheel.yaml, delay: $delay, seed: $seed, m_us: $m_us, k_us: $k_us,
           c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness,
@@ -25,6 +30,7 @@ components:
 connections:
   - [spring.b, damper.upper]
   - [spring.a, damper.lower, wheel.hub]
+  - [controller.command, damper.command]
 outputs:
   defl: damper.travel
   defl_vel: damper.velocity

@@ -6,6 +6,7 @@ subsystem: truck
 include_parameters: parameters.yaml
 parameters:
   damper: proposed_hpd
+  controller: none                # corner controllers: none, pid or mpc (../controllers)
   right_track_seed_offset: 1000   # right wheels see another track; 0: a symmetric road
   # Spring preloads so the body rests level with the dampers at mid-stroke: each axle's
   # static load, less the gas force on the damper rods. With four axles the loads are not
@@ -24,17 +25,18 @@ parameters:
 components:
   body: {type: vehicle.rigid_body, mass: $m_s, inertia_xx: $inertia_xx, inertia_yy: $inertia_yy,
          inertia_zz: $inertia_zz, u0: $speed, carried_mass: 8 * $m_us, z_ports: world,
+         acceleration_outputs: true,
          points_x: [$L1, $L1, $L3, $L3, -$L4, -$L4, -$L2, -$L2],
          points_y: [$half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track],
          points_z: [-$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height]}
-  corner1: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
-  corner2: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
-  corner3: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed}
-  corner4: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
-  corner5: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed}
-  corner6: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
-  corner7: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed}
-  corner8: {subsystem: corner.yaml, damper: $damper, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
+  corner1: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
+  corner2: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
+  corner3: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed}
+  corner4: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
+  corner5: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed}
+  corner6: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
+  corner7: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed}
+  corner8: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
   arb1: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   arb2: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   arb3: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
@@ -51,34 +53,42 @@ connections:
   - [corner1.hub, arb1.left_wheel]
   - [body.x1, corner1.x]
   - [body.y1, corner1.y]
+  - [body.a1, corner1.acceleration]
   - [body.z2, corner2.body, arb1.right_body]
   - [corner2.hub, arb1.right_wheel]
   - [body.x2, corner2.x]
   - [body.y2, corner2.y]
+  - [body.a2, corner2.acceleration]
   - [body.z3, corner3.body, arb2.left_body]
   - [corner3.hub, arb2.left_wheel]
   - [body.x3, corner3.x]
   - [body.y3, corner3.y]
+  - [body.a3, corner3.acceleration]
   - [body.z4, corner4.body, arb2.right_body]
   - [corner4.hub, arb2.right_wheel]
   - [body.x4, corner4.x]
   - [body.y4, corner4.y]
+  - [body.a4, corner4.acceleration]
   - [body.z5, corner5.body, arb3.left_body]
   - [corner5.hub, arb3.left_wheel]
   - [body.x5, corner5.x]
   - [body.y5, corner5.y]
+  - [body.a5, corner5.acceleration]
   - [body.z6, corner6.body, arb3.right_body]
   - [corner6.hub, arb3.right_wheel]
   - [body.x6, corner6.x]
   - [body.y6, corner6.y]
+  - [body.a6, corner6.acceleration]
   - [body.z7, corner7.body, arb4.left_body]
   - [corner7.hub, arb4.left_wheel]
   - [body.x7, corner7.x]
   - [body.y7, corner7.y]
+  - [body.a7, corner7.acceleration]
   - [body.z8, corner8.body, arb4.right_body]
   - [corner8.hub, arb4.right_wheel]
   - [body.x8, corner8.x]
   - [body.y8, corner8.y]
+  - [body.a8, corner8.acceleration]
   - [steering.y, corner1.steer, corner2.steer, corner3.steer, corner4.steer]
   - [drive_command.y, drive5.u, drive6.u, drive7.u, drive8.u]
   - [drive5.p, corner5.drive]

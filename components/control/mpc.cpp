@@ -1,0 +1,215 @@
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "framework/registry.hpp"
+#include "framework/model.hpp"
+#include "framework/state_space.hpp"
+#include "solvers/qp.hpp"
+
+namespace hpsim {
+
+// Model-predictive controller (paper Eqs. 53-57), one input, run at each sample hit.
+// Prediction model: a discrete state-space file (from `hpsim identify` or `hpsim
+// linearize --discrete`), x(k+1) = A x + B u + K e, y = C x + D u + e. At hit k, with
+// e(k) = y_meas(k) - C x(k) - D u(k-1) and the moves du_0 .. du_{M-1} (u held after M):
+//   minimize  J = sum_{i=1..P} q (y(k+i) - R)^2 + sum_{l=0..M-1} r du_l^2        (Eq. 57)
+//   s.t.      u_min <= u(k+j) <= u_max  (Eq. 56),  |du_l| <= du_max,
+//             F_min |v| <= sgn(v) F(k+i) <= F_max |v|  (Eq. 55, v held at its measurement)
+// as a condensed QP: y(k+i) = C A^(i-1) (A x + K e) + G_i u(k-1) + sum_l G_(i-l) du_l,
+// G_m = D + sum_{j=1..m} C A^(j-1) B the step response. u(k) = u(k-1) + du_0 is applied
+// and held; x(k+1) = A x + B u(k) + K e. If the force band leaves no feasible move, it is
+// dropped for that hit (counted by the observable band_relaxed).
+class Mpc final : public ComponentBase<Mpc> {
+ public:
+  static constexpr const char* kDescription =
+      "Model-predictive controller (paper Eqs. 53-57) on a discrete state-space model file.\n"
+      "  min sum_{i=1..P} q (y(k+i) - R)^2 + sum_{l<M} r du_l^2,  u_min <= u <= u_max,\n"
+      "  |du| <= du_max,  F_min |v| <= sgn(v) F <= F_max |v| (optional force band, Eq. 55);\n"
+      "  innovations-form estimator x(k+1) = A x + B u + K (y - C x - D u)";
+
+  explicit Mpc(Builder& b) {
+    period_ = b.real("period", "s", std::nullopt, Bounds::positive(), "sample period");
+    const double offset = b.real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
+    b.sample_period(period_, offset);
+    const std::string plant_file =
+        b.file_path("plant", "discrete state-space model file (relative to this netlist)");
+    const auto horizon = b.integer("prediction_horizon", 20, Bounds::closed(1, 500),
+                                   "prediction horizon P [samples]");
+    const auto moves = b.integer("control_horizon", 5, Bounds::closed(1, 100),
+                                 "control horizon M [samples], at most P");
+    b.require(moves <= horizon, "control_horizon", "must not exceed prediction_horizon");
+    output_weight_ = b.real("q", "1", 1.0, Bounds::positive(), "output error weight q");
+    move_weight_ = b.real("r", "1", 0.01, Bounds::positive(), "move weight r");
+    u_min_ = b.real("u_min", "1", -1.0, Bounds::any(), "lower command limit (Eq. 56)");
+    u_max_ = b.real("u_max", "1", 1.0, Bounds::any(), "upper command limit (Eq. 56)");
+    b.require(u_min_ < u_max_, "u_max", "must be above 'u_min'");
+    du_max_ = b.real("du_max", "1", kInfinity, Bounds::positive(), "largest move per sample");
+    setpoint_value_ =
+        b.real("setpoint", "1", 0.0, Bounds::any(), "reference R when input 'sp' is unconnected");
+    const auto output = b.integer("output", 1, Bounds::at_least(1),
+                                  "plant output that is controlled (1-based)");
+    const auto force_output = b.integer("force_output", 0, Bounds::at_least(0),
+                                        "plant output that is the damper force (0: no band)");
+    force_min_ = b.real("force_min", "N*s/m", 0.0, Bounds::non_negative(),
+                        "F_min of the force band (Eq. 55)");
+    force_max_ = b.real("force_max", "N*s/m", kInfinity, Bounds::positive(),
+                        "F_max of the force band (Eq. 55)");
+    measurement_ = b.signal_input("y", "measured output y(k)");
+    setpoint_ = b.signal_input("sp", "reference R (optional)", true);
+    deflection_rate_ = b.signal_input("v", "suspension deflection rate for the force band", true);
+    command_ = b.signal_output("u", "command u(k), held between hits");
+    held_ = b.mode("u", 0.0, "command u(k)");
+    relaxed_count_ = b.mode("relaxed", 0.0, "hits at which the force band was dropped");
+    predicted_ = b.observable("predicted", "1", "the model's y(k) given the past");
+    relaxed_observable_ = b.observable("band_relaxed", "1", "hits with the force band dropped");
+    if (b.describing()) return;
+
+    StateSpaceModel plant;
+    try {
+      plant = read_state_space(plant_file);
+    } catch (const ModelError& error) {
+      b.require(false, "plant", error.what());
+    }
+    b.require(plant.discrete, "plant", "must be a discrete model (kind: discrete)");
+    b.require(std::fabs(plant.sample_time - period_) <= 1e-9 * period_, "period",
+              fmt::format("must equal the plant model's sample_time ({:g} s)", plant.sample_time));
+    b.require(plant.num_inputs() == 1, "plant",
+              fmt::format("must have one input (the command), has {}", plant.num_inputs()));
+    b.require(output <= plant.num_outputs(), "output",
+              fmt::format("the plant has {} outputs", plant.num_outputs()));
+    b.require(force_output <= plant.num_outputs(), "force_output",
+              fmt::format("the plant has {} outputs", plant.num_outputs()));
+    const int n = plant.num_states();
+    const auto measured = static_cast<Eigen::Index>(output - 1);
+    a_ = plant.A;
+    b_ = plant.B.col(0);
+    c_ = plant.C.row(measured);
+    d_ = plant.D(measured, 0);
+    k_ = plant.K.size() > 0 ? Eigen::VectorXd(plant.K.col(measured)) : Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i)
+      state_.push_back(b.mode(fmt::format("x{}", i + 1), 0.0, "estimated plant state"));
+    predictions_ = Prediction(plant, measured, static_cast<int>(horizon), static_cast<int>(moves));
+    if (force_output > 0) {
+      band_ = Prediction(plant, static_cast<Eigen::Index>(force_output - 1),
+                         static_cast<int>(horizon), static_cast<int>(moves));
+    }
+    const Eigen::MatrixXd& theta = predictions_.moves;
+    hessian_ = 2.0 * (output_weight_ * theta.transpose() * theta +
+                      move_weight_ * Eigen::MatrixXd::Identity(moves, moves));
+    // u(k+j) = u(k-1) + sum_{l <= j} du_l: lower-triangular ones.
+    cumulative_ = Eigen::MatrixXd::Zero(moves, moves).triangularView<Eigen::Lower>();
+    cumulative_.triangularView<Eigen::Lower>().setOnes();
+  }
+
+  template <class S>
+  void residual(Equations<S>& x) const {
+    x.set_output(command_, S(x.mode(held_)));
+    x.observe(relaxed_observable_, S(x.mode(relaxed_count_)));
+    if (x.observing()) {
+      double prediction = d_ * x.mode(held_);
+      for (std::size_t i = 0; i < state_.size(); ++i)
+        prediction += c_(static_cast<Eigen::Index>(i)) * x.mode(state_[i]);
+      x.observe(predicted_, S(prediction));
+    }
+  }
+
+  void on_sample(const LocalState& x, Modes& modes) const override {
+    const Eigen::Index n = a_.rows();
+    Eigen::VectorXd estimate(n);
+    for (Eigen::Index i = 0; i < n; ++i) estimate(i) = modes[state_[i]];
+    const double previous = modes[held_];
+    const double innovation = x.signal(measurement_) - c_.dot(estimate) - d_ * previous;
+    const Eigen::VectorXd start = a_ * estimate + k_ * innovation;
+    const double reference = x.connected(setpoint_) ? x.signal(setpoint_) : setpoint_value_;
+
+    const Eigen::VectorXd free = predictions_.free(start, previous);
+    QpProblem problem;
+    problem.hessian = hessian_;
+    problem.gradient = 2.0 * output_weight_ * predictions_.moves.transpose() *
+                       (free - Eigen::VectorXd::Constant(free.size(), reference));
+    const Eigen::Index moves = hessian_.rows();
+    problem.variable_lower = Eigen::VectorXd::Constant(moves, -du_max_);
+    problem.variable_upper = Eigen::VectorXd::Constant(moves, du_max_);
+    const bool banded = band_.moves.size() > 0 && x.connected(deflection_rate_);
+    const Eigen::Index horizon = banded ? band_.moves.rows() : 0;
+    problem.constraints.resize(moves + horizon, moves);
+    problem.lower.resize(moves + horizon);
+    problem.upper.resize(moves + horizon);
+    problem.constraints.topRows(moves) = cumulative_;
+    problem.lower.head(moves).setConstant(u_min_ - previous);
+    problem.upper.head(moves).setConstant(u_max_ - previous);
+    if (banded) {
+      const double rate = x.signal(deflection_rate_);
+      const double sign = rate >= 0.0 ? 1.0 : -1.0;
+      const Eigen::VectorXd force = sign * band_.free(start, previous);
+      problem.constraints.bottomRows(horizon) = sign * band_.moves;
+      problem.lower.tail(horizon) =
+          Eigen::VectorXd::Constant(horizon, force_min_ * std::fabs(rate)) - force;
+      problem.upper.tail(horizon) =
+          Eigen::VectorXd::Constant(horizon, force_max_ * std::fabs(rate)) - force;
+    }
+    QpResult result = solve_qp(problem);
+    if (result.status != QpStatus::kSolved && banded) {
+      problem.constraints.conservativeResize(moves, moves);
+      problem.lower.conservativeResize(moves);
+      problem.upper.conservativeResize(moves);
+      result = solve_qp(problem);
+      modes.set(relaxed_count_, modes[relaxed_count_] + 1.0);
+    }
+    // Holding the last command is always feasible; it is the fallback of a failed solve.
+    const double move = result.status == QpStatus::kSolved ? result.x(0) : 0.0;
+    const double command = previous + move;
+    const Eigen::VectorXd next = start + b_ * command;
+    for (Eigen::Index i = 0; i < n; ++i) modes.set(state_[i], next(i));
+    modes.set(held_, command);
+  }
+
+ private:
+  // One plant output over the horizon: y(k+i) = phi_i start + G_i u(k-1) + moves_i du.
+  struct Prediction {
+    Eigen::MatrixXd start_gain;  // P x n: C A^(i-1)
+    Eigen::VectorXd step;        // P: G_i
+    Eigen::MatrixXd moves;       // P x M: G_(i-l) for i >= l
+
+    Prediction() = default;
+    Prediction(const StateSpaceModel& plant, Eigen::Index output, int horizon, int moves_count) {
+      const Eigen::Index n = plant.A.rows();
+      start_gain.resize(horizon, n);
+      step.resize(horizon + 1);
+      Eigen::RowVectorXd power = plant.C.row(output);  // C A^(i-1)
+      step(0) = plant.D(output, 0);
+      for (int i = 1; i <= horizon; ++i) {
+        start_gain.row(i - 1) = power;
+        step(i) = step(i - 1) + power.dot(plant.B.col(0));
+        power = power * plant.A;
+      }
+      moves.setZero(horizon, moves_count);
+      for (int i = 1; i <= horizon; ++i) {
+        for (int l = 0; l < moves_count && l <= i; ++l) moves(i - 1, l) = step(i - l);
+      }
+      step = step.tail(horizon).eval();
+    }
+    Eigen::VectorXd free(const Eigen::VectorXd& start, double previous) const {
+      return start_gain * start + step * previous;
+    }
+  };
+
+  double period_ = 0.01, output_weight_ = 1.0, move_weight_ = 0.01;
+  double u_min_ = -1.0, u_max_ = 1.0, du_max_ = kInfinity, setpoint_value_ = 0.0;
+  double force_min_ = 0.0, force_max_ = kInfinity;
+  Eigen::MatrixXd a_, hessian_, cumulative_;
+  Eigen::VectorXd b_, k_;
+  Eigen::RowVectorXd c_;
+  double d_ = 0.0;
+  Prediction predictions_, band_;
+  PortId measurement_, setpoint_, deflection_rate_, command_;
+  ModeId held_, relaxed_count_;
+  std::vector<ModeId> state_;
+  ObservableId predicted_, relaxed_observable_;
+};
+
+}  // namespace hpsim
+
+HPSIM_REGISTER_COMPONENT(hpsim::Mpc, "control.mpc")
