@@ -1,7 +1,7 @@
 # Per-corner controllers of the active truck (paper Secs. 5.3-5.4); how they were tuned is
 # in docs/reproduction.md ("Active suspension").
 control_period: 10 ms   # the paper's co-simulation sample time (Case 1 noise, 0.01 s)
-kp: -0.05               # PID on the mount's vertical acceleration [1/(m/s^2)]
+kp: -1                  # PID on the mount's vertical acceleration [1/(m/s^2)]: swept, see the docs
 ti: 1 s
 td: 0 s
 prediction_horizon: 20

@@ -1,0 +1,14 @@
+# The identification experiment for the MPC's prediction model (paper Sec. 5.2): the
+# active truck on a flat road at its speed, the valve of corner 1 (axle 1 left) driven by
+# a random binary command, the other valves closed. models/truck/identify_plant.sh runs
+# it and identifies corner_plant.yaml from command_1 -> accel_1.
+model: truck_identify_plant
+include_parameters: parameters.yaml
+components:
+  truck: {subsystem: truck.yaml, damper: active_proposed_hpd, controller: zero, road_kind: sine,
+          speed: $speed, seed: $seed}
+outputs:
+  command_1: truck.corner1.controller.command.y
+  accel_1: truck.body.az1
+  body_az: truck.body_az
+simulation: {t_end: 20 s, output_interval: 10 ms, rtol: 1e-5, start: settle}
