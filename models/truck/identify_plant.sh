@@ -13,4 +13,4 @@ for k in 1 2 3 4 5 6 7 8; do flat+=(--set "truck.corner$k.wheel.road.amplitude=0
 "$hpsim" run "$here/identify_plant.yaml" -o "$work/identify.csv" \
   --set truck.corner1.controller=excitation "${flat[@]}"
 "$hpsim" identify "$work/identify.csv" --input command_1 --output accel_1 --delay 1 \
-  --max-order 8 --save "$here/corner_plant.yaml"
+  --max-order 8 --noise equation_error --save "$here/corner_plant.yaml"

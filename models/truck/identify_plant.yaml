@@ -1,7 +1,8 @@
 # The identification experiment for the MPC's prediction model (paper Sec. 5.2): the
 # active truck on a flat road at its speed, the valve of corner 1 (axle 1 left) driven by
 # a random binary command, the other valves closed. models/truck/identify_plant.sh runs
-# it and identifies corner_plant.yaml from command_1 -> accel_1.
+# it and identifies corner_plant.yaml from command_1 -> accel_1 (ARX, equation error:
+# its innovations gain lets the MPC's estimator follow the measured acceleration).
 model: truck_identify_plant
 include_parameters: parameters.yaml
 components:
