@@ -20,7 +20,6 @@
 #include "framework/state_space.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
-#include "framework/csv_table.hpp"
 #include "solvers/identify.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
@@ -295,12 +294,11 @@ int command_identify(const IdentifyOptions& options) {
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(input.data(), input.size());
   const Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(output.data(), output.size());
   const hpsim::ArxNoise noise = options.noise == "equation_error" ? hpsim::ArxNoise::equation_error
-                                                                   : hpsim::ArxNoise::output_error;
+                                                                  : hpsim::ArxNoise::output_error;
   hpsim::Identification found;
   if (options.na > 0) {
-    found = hpsim::identify_arx(u, y, step, {options.na, options.nb > 0 ? options.nb : options.na,
-                                             options.delay},
-                                noise);
+    found = hpsim::identify_arx(
+        u, y, step, {options.na, options.nb > 0 ? options.nb : options.na, options.delay}, noise);
   } else {
     hpsim::ArxOrderSearch search;
     search.max_order = options.max_order;
@@ -323,15 +321,17 @@ int command_identify(const IdentifyOptions& options) {
   model.inputs = {options.input};
   model.outputs = {options.output};
   model.fit_percent = found.fit_percent;
-  model.source = fmt::format("hpsim identify {} --input {} --output {}: ARX na = {}, nb = {}, "
-                             "delay = {}, {}",
-                             options.csv, options.input, options.output, found.a.size(),
-                             found.b.rows(), options.delay, options.noise);
+  model.source = fmt::format(
+      "hpsim identify {} --input {} --output {}: ARX na = {}, nb = {}, "
+      "delay = {}, {}",
+      options.csv, options.input, options.output, found.a.size(), found.b.rows(), options.delay,
+      options.noise);
   std::cout << fmt::format(
       "{} from {} samples at {:g} s: {} states, fit {:.2f} % (simulation), {:.2f} % (one step)"
       "{}\n",
       options.output, y.size(), step, model.num_states(), found.fit_percent,
-      found.one_step_fit_percent, found.converged ? "" : " (output-error iterations did not settle)");
+      found.one_step_fit_percent,
+      found.converged ? "" : " (output-error iterations did not settle)");
   if (!options.save.empty()) {
     hpsim::write_state_space(model, options.save);
     std::cout << fmt::format("-> {}\n", options.save);
@@ -482,8 +482,9 @@ int main(int argc, char** argv) {
   identify->add_option("--nb", identify_options.nb, "number of input coefficients (default na)");
   identify->add_option("--delay", identify_options.delay, "input delay [samples]");
   identify->add_option("--max-order", identify_options.max_order, "largest order tried");
-  identify->add_option("--noise", identify_options.noise,
-                       "output_error (fit the simulated output) or equation_error (plain ARX)")
+  identify
+      ->add_option("--noise", identify_options.noise,
+                   "output_error (fit the simulated output) or equation_error (plain ARX)")
       ->check(CLI::IsMember({"output_error", "equation_error"}));
   identify->add_option("--save", identify_options.save, "write the model to this file (YAML)");
 

@@ -159,8 +159,8 @@ class Integrator {
     // Algebraic unknowns follow the states: leaving them out of the local error test
     // (forces, signals such as a measured acceleration) keeps the step set by the states.
     // A model without states keeps them in, or nothing would limit its step.
-    const bool has_states = std::any_of(system.differential().begin(),
-                                        system.differential().end(), [](double d) { return d > 0.5; });
+    const bool has_states = std::any_of(system.differential().begin(), system.differential().end(),
+                                        [](double d) { return d > 0.5; });
     if (has_states) check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     N_VDestroy(id);
     check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");

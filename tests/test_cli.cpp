@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/state_space.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -209,6 +211,36 @@ TEST_F(Cli, LinearizePrintsTheModes) {
   ASSERT_EQ(capped.exit_code, 0) << capped.err;
   EXPECT_EQ(capped.out.find("| 1.592 |"), std::string::npos) << capped.out;
   EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cli, IdentifyRecoversASampledFirstOrderPlantAndSavesIt) {
+  // T y' + y = k u with u held over each 10 ms output interval (a random binary input
+  // switching on the rows): exactly y(k+1) = a y(k) + b u(k), a = exp(-dT/T),
+  // b = k (1 - a). The run's tolerance, not the fit, limits the agreement.
+  write("plant.yaml", R"(
+components:
+  u: {type: signal.random_binary, amplitude: 1, period: 10 ms, seed: 3}
+  plant: {type: signal.low_pass, cutoff: 2 Hz, gain: 3}
+connections:
+  - [u.y, plant.u]
+outputs: {u: u.y, y: plant.y}
+simulation: {t_end: 4 s, output_interval: 10 ms, rtol: 1e-10, atol: 1e-12}
+)");
+  ASSERT_EQ(hpsim({"run", "plant.yaml", "-o", "data.csv", "-q"}).exit_code, 0);
+  const CommandResult identified =
+      hpsim({"identify", "data.csv", "--input", "u", "--output", "y", "--na", "1", "--nb", "1",
+             "--delay", "1", "--save", "model.yaml"});
+  ASSERT_EQ(identified.exit_code, 0) << identified.err;
+  EXPECT_NE(identified.out.find("fit 100.00 %"), std::string::npos) << identified.out;
+  const hpsim::StateSpaceModel model = hpsim::read_state_space((work() / "model.yaml").string());
+  const double a = std::exp(-0.01 * 2.0 * M_PI * 2.0);
+  EXPECT_NEAR(model.A(0, 0), a, 1e-7);
+  EXPECT_NEAR(model.C(0, 0) * model.B(0, 0), 3.0 * (1.0 - a), 1e-7);
+  EXPECT_EQ(model.sample_time, 0.01);
+  // Columns that do not exist, and rows that are not evenly spaced, are errors.
+  const CommandResult missing = hpsim({"identify", "data.csv", "--input", "v", "--output", "y"});
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("v"), std::string::npos) << missing.err;
 }
 
 TEST_F(Cli, ListAndDescribe) {

@@ -47,8 +47,9 @@ TEST(Mpc, FirstMoveIsTheClosedFormMinimizer) {
   // J = q (h du - R)^2 + r du^2 is least at du = q h R / (q h^2 + r).
   const std::string plant = write_first_order_plant(0.5, 2.0, 0.05);
   const auto run = testing::simulate_text(loop_netlist(
-      plant, "prediction_horizon: 1, control_horizon: 1, q: 2, r: 0.5, setpoint: 1, u_min: -100, "
-             "u_max: 100"));
+      plant,
+      "prediction_horizon: 1, control_horizon: 1, q: 2, r: 0.5, setpoint: 1, u_min: -100, "
+      "u_max: 100"));
   const StateSpaceModel model = read_state_space(plant);
   const double h = model.C(0, 0) * model.B(0, 0);
   EXPECT_NEAR(run.column("u")[0], 2.0 * h * 1.0 / (2.0 * h * h + 0.5), 1e-12);
@@ -59,8 +60,9 @@ TEST(Mpc, ClosedLoopOnItsOwnModelReachesTheSetPoint) {
   // The move penalty vanishes at rest, so the loop settles with no offset: y = R, u = R/k.
   const std::string plant = write_first_order_plant(0.5, 2.0, 0.05);
   const auto run = testing::simulate_text(
-      loop_netlist(plant, "prediction_horizon: 20, control_horizon: 3, r: 0.01, setpoint: 1, "
-                          "u_min: -5, u_max: 5"));
+      loop_netlist(plant,
+                   "prediction_horizon: 20, control_horizon: 3, r: 0.01, setpoint: 1, "
+                   "u_min: -5, u_max: 5"));
   EXPECT_NEAR(run.column("y").back(), 1.0, 1e-6);
   EXPECT_NEAR(run.column("u").back(), 0.5, 1e-6);
   std::filesystem::remove(plant);
@@ -70,9 +72,10 @@ TEST(Mpc, CommandStaysWithinItsBoundsAndMovesAtMostDuMax) {
   // A set-point out of reach: u rises by du_max per sample to u_max and stays there,
   // and y settles at k u_max.
   const std::string plant = write_first_order_plant(0.5, 2.0, 0.05);
-  const auto run = testing::simulate_text(loop_netlist(
-      plant, "prediction_horizon: 10, control_horizon: 3, r: 0.01, setpoint: 10, u_min: -2, "
-             "u_max: 2, du_max: 0.5"));
+  const auto run = testing::simulate_text(
+      loop_netlist(plant,
+                   "prediction_horizon: 10, control_horizon: 3, r: 0.01, setpoint: 10, u_min: -2, "
+                   "u_max: 2, du_max: 0.5"));
   const std::vector<double> u = run.column("u");
   for (std::size_t k = 0; k < u.size(); ++k) {
     EXPECT_LE(u[k], 2.0 + 1e-9);

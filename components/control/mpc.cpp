@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "framework/registry.hpp"
 #include "framework/model.hpp"
+#include "framework/registry.hpp"
 #include "framework/state_space.hpp"
 #include "solvers/qp.hpp"
 
@@ -48,8 +48,8 @@ class Mpc final : public ComponentBase<Mpc> {
     du_max_ = b.real("du_max", "1", kInfinity, Bounds::positive(), "largest move per sample");
     setpoint_value_ =
         b.real("setpoint", "1", 0.0, Bounds::any(), "reference R when input 'sp' is unconnected");
-    const auto output = b.integer("output", 1, Bounds::at_least(1),
-                                  "plant output that is controlled (1-based)");
+    const auto output =
+        b.integer("output", 1, Bounds::at_least(1), "plant output that is controlled (1-based)");
     const auto force_output = b.integer("force_output", 0, Bounds::at_least(0),
                                         "plant output that is the damper force (0: no band)");
     force_min_ = b.real("force_min", "N*s/m", 0.0, Bounds::non_negative(),

@@ -20,8 +20,7 @@ class RandomBinary final : public ComponentBase<RandomBinary> {
     amplitude_ = b.real("amplitude", "1", 1.0, Bounds::any(), "level");
     period_ = b.real("period", "s", std::nullopt, Bounds::positive(), "time between redraws");
     start_ = b.real("start", "s", 0.0, Bounds::non_negative(), "time of the first level");
-    seed_ = static_cast<std::uint64_t>(
-        b.integer("seed", 1, Bounds::non_negative(), "random seed"));
+    seed_ = static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
     b.time_events();
     output_ = b.signal_output("y", "binary level");
   }

@@ -114,8 +114,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
           fmt::format("az{}", k + 1), "m/s^2",
           fmt::format("inertial acceleration of attachment {} along port z{}", k + 1, k + 1));
       if (acceleration_outputs_) {
-        point.acceleration_output = b.signal_output(
-            fmt::format("a{}", k + 1), fmt::format("az{} as a signal [m/s^2]", k + 1));
+        point.acceleration_output = b.signal_output(fmt::format("a{}", k + 1),
+                                                    fmt::format("az{} as a signal [m/s^2]", k + 1));
       }
       points_.push_back(point);
     }
