@@ -79,7 +79,9 @@ TEST(Mpc, CommandStaysWithinItsBoundsAndMovesAtMostDuMax) {
   const std::vector<double> u = run.column("u");
   for (std::size_t k = 0; k < u.size(); ++k) {
     EXPECT_LE(u[k], 2.0 + 1e-9);
-    if (k > 0) EXPECT_LE(u[k] - u[k - 1], 0.5 + 1e-9) << k;
+    if (k > 0) {
+      EXPECT_LE(u[k] - u[k - 1], 0.5 + 1e-9) << k;
+    }
   }
   EXPECT_NEAR(u[0], 0.5, 1e-9);
   EXPECT_NEAR(u.back(), 2.0, 1e-9);
