@@ -296,6 +296,13 @@ void Builder::sample_period(double period, double offset) {
   declaration_.sample = SamplePeriod{period, offset};
 }
 
+double Builder::sampled(const std::string& period_description) {
+  const double period = real("period", "s", std::nullopt, Bounds::positive(), period_description);
+  const double offset = real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
+  sample_period(period, offset);
+  return period;
+}
+
 ObservedInputId Builder::observed_input(const std::string& name, const std::string& description) {
   if (declaration_.sample.period <= 0.0)
     throw std::logic_error("observed_input() needs a sample period declared first");

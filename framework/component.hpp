@@ -228,6 +228,9 @@ class Builder {
   ModeId mode(const std::string& name, double initial, const std::string& description);
   ZeroCrossingId zero_crossing(const std::string& name);
   void sample_period(double period, double offset = 0.0);
+  // The usual way to be sampled: parameters `period` (required) and `offset` (0), then
+  // sample_period(period, offset). Returns the period.
+  double sampled(const std::string& period_description = "sample period");
   // A required text parameter `name` naming an observable, port or variable of another
   // component ("body.az", "front.damper.p_rebound"), resolved like an output when the
   // netlist loads. Its value at each sample hit is Equations::observed_input(id) in

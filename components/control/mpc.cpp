@@ -30,9 +30,7 @@ class Mpc final : public ComponentBase<Mpc> {
       "  innovations-form estimator x(k+1) = A x + B u + K (y - C x - D u)";
 
   explicit Mpc(Builder& b) {
-    period_ = b.real("period", "s", std::nullopt, Bounds::positive(), "sample period");
-    const double offset = b.real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
-    b.sample_period(period_, offset);
+    period_ = b.sampled("sample period");
     const std::string plant_file =
         b.file_path("plant", "discrete state-space model file (relative to this netlist)");
     const auto horizon = b.integer("prediction_horizon", 20, Bounds::closed(1, 500),

@@ -21,9 +21,7 @@ class Pid final : public ComponentBase<Pid> {
       "  u_i(k) = u_i(k-1) + Kp/Ti (e(k) + e(k-1))/2 dT,  e = SP - PV";
 
   explicit Pid(Builder& b) {
-    period_ = b.real("period", "s", std::nullopt, Bounds::positive(), "sample period dT");
-    const double offset = b.real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
-    b.sample_period(period_, offset);
+    period_ = b.sampled("sample period dT");
     kp_ = b.real("kp", "1", std::nullopt, Bounds::any(), "proportional gain Kp");
     ti_ = b.real("ti", "s", kInfinity, Bounds::positive(), "integral time Ti (inf: no integral)");
     td_ = b.real("td", "s", 0.0, Bounds::non_negative(), "derivative time Td");

@@ -11,9 +11,7 @@ class SampleHold final : public ComponentBase<SampleHold> {
       "  y(t) = u(t_k)  for t_k <= t < t_k+1,  t_k = offset + k period";
 
   explicit SampleHold(Builder& b) {
-    const double period = b.real("period", "s", std::nullopt, Bounds::positive(), "sample period");
-    const double offset = b.real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
-    b.sample_period(period, offset);
+    b.sampled();
     input_ = b.signal_input("u", "input");
     output_ = b.signal_output("y", "held value");
     held_ =

@@ -12,9 +12,7 @@ class Sensor final : public ComponentBase<Sensor> {
       "  y(t) = gain * q(t_k) + bias  for t_k <= t < t_k+1,  t_k = offset + k period";
 
   explicit Sensor(Builder& b) {
-    const double period = b.real("period", "s", std::nullopt, Bounds::positive(), "sample period");
-    const double offset = b.real("offset", "s", 0.0, Bounds::non_negative(), "first sample time");
-    b.sample_period(period, offset);
+    b.sampled();
     measured_ = b.observed_input(
         "of",
         "what is measured: 'component.observable' (or a port or variable; a path into a "
