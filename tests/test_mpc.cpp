@@ -89,6 +89,29 @@ TEST(Mpc, CommandStaysWithinItsBoundsAndMovesAtMostDuMax) {
   std::filesystem::remove(plant);
 }
 
+TEST(Mpc, ForceBandOfEquation55HoldsThePredictedForce) {
+  // The model's second output is the "force" F = y, the band F_min |v| <= sgn(v) F <=
+  // F_max |v| with v = 1 and F_max = 0.3 caps y at 0.3 although the set-point asks for 1.
+  std::string plant = write_first_order_plant(0.5, 2.0, 0.05);
+  StateSpaceModel model = read_state_space(plant);
+  model.C = Eigen::MatrixXd{{model.C(0, 0)}, {model.C(0, 0)}};
+  model.D = Eigen::MatrixXd::Zero(2, 1);
+  model.K = Eigen::MatrixXd::Zero(1, 2);
+  write_state_space(model, plant);
+  std::string text =
+      loop_netlist(plant,
+                   "prediction_horizon: 10, control_horizon: 3, r: 0.01, setpoint: 1, u_min: -5, "
+                   "u_max: 5, force_output: 2, force_min: 0 N*s/m, force_max: 0.3 N*s/m");
+  text.replace(
+      text.find("connections:"), 12,
+      "  rate: {type: signal.constant, value: 1}\nconnections:\n  - [rate.y, controller.v]");
+  const auto run = testing::simulate_text(text);
+  const std::vector<double> y = run.column("y");
+  for (double value : y) EXPECT_LE(value, 0.3 + 1e-6);
+  EXPECT_NEAR(y.back(), 0.3, 1e-4);
+  std::filesystem::remove(plant);
+}
+
 TEST(Mpc, APlantFileThatDoesNotFitIsALocatedError) {
   const std::string plant = write_first_order_plant(0.5, 2.0, 0.02);  // not 0.05 s
   try {
