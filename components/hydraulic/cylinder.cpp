@@ -73,6 +73,10 @@ class Cylinder final : public ComponentBase<Cylinder> {
     volume_rebound_ = b.observable("volume_rebound", "m^3", "rebound chamber volume");
     volume_compression_ = b.observable("volume_compression", "m^3", "compression chamber volume");
     mass_ = b.observable("mass", "kg", "fluid mass in both chambers");
+    flow_rebound_ = b.observable("flow_rebound", "m^3/s",
+                                 "sum of the flows into the rebound chamber from its port");
+    flow_compression_ = b.observable("flow_compression", "m^3/s",
+                                     "sum of the flows into the compression chamber from its port");
     travel_ = b.observable("travel", "m", "extension since the start (after any settling)");
     start_extension_ = b.mode("start_extension", z0, "extension at the start");
   }
@@ -89,10 +93,14 @@ class Cylinder final : public ComponentBase<Cylinder> {
     const S& p_c = x.across(compression_);
     const S volume_r = dead_rebound_ + annulus_area_ * (0.5 * stroke_ - z);
     const S volume_c = dead_compression_ + piston_area_ * (0.5 * stroke_ + z);
-    x.add_through(rebound_, fluid_.storage_flow(p_r, x.across_derivative(rebound_), volume_r,
-                                                S(-annulus_area_ * z_rate)));
-    x.add_through(compression_, fluid_.storage_flow(p_c, x.across_derivative(compression_),
-                                                    volume_c, S(piston_area_ * z_rate)));
+    const S inflow_r = fluid_.storage_flow(p_r, x.across_derivative(rebound_), volume_r,
+                                           S(-annulus_area_ * z_rate));
+    const S inflow_c = fluid_.storage_flow(p_c, x.across_derivative(compression_), volume_c,
+                                           S(piston_area_ * z_rate));
+    x.add_through(rebound_, inflow_r);
+    x.add_through(compression_, inflow_c);
+    x.observe(flow_rebound_, inflow_r);
+    x.observe(flow_compression_, inflow_c);
     const S hydraulic = p_r * annulus_area_ - p_c * piston_area_ +
                         kAtmosphericPressure * (piston_area_ - annulus_area_);
     const S friction =
@@ -129,7 +137,7 @@ class Cylinder final : public ComponentBase<Cylinder> {
   PortId rod_, body_, rebound_, compression_;
   VarId extension_;
   ObservableId force_, hydraulic_force_, velocity_, volume_rebound_, volume_compression_, mass_;
-  ObservableId travel_;
+  ObservableId travel_, flow_rebound_, flow_compression_;
   ModeId start_extension_;
 };
 

@@ -8,6 +8,8 @@ ports:
   upper: damper.rod    # to the sprung side: moves +z when the damper extends
   lower: damper.body   # to the unsprung side
   command: ~          # passive: no valve command (the active variants use it)
+  rebound: damper.rebound          # the chambers, for an interconnection or a valve
+  compression: damper.compression
 components:
   damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
            through_rod: true, stroke: $stroke, dead_volume_rebound: $dead_volume,
@@ -24,3 +26,5 @@ outputs:
   p_rebound: damper.rebound
   p_compression: damper.compression
   q_piston: piston_orifice.flow
+  q_rebound: damper.flow_rebound
+  q_compression: damper.flow_compression

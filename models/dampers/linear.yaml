@@ -6,7 +6,9 @@ parameters:
 ports:
   upper: damper.b
   lower: damper.a
-  command: ~          # passive: no valve command (the active variants use it)
+  command: ~
+  rebound: ~
+  compression: ~          # passive: no valve command (the active variants use it)
 components:
   damper: {type: translational.damper, damping: $damping}
   gauge: {type: translational.spring, stiffness: 0 N/m}

@@ -9,7 +9,7 @@ ports:
   upper: damper.rod    # to the sprung side: moves +z when the damper extends
   lower: damper.body   # to the unsprung side
   command: ~           # passive: no valve command (active_proposed_hpd uses it)
-  rebound: damper.rebound          # the chambers, for a control valve
+  rebound: damper.rebound          # the chambers, for an interconnection or a valve
   compression: damper.compression
 components:
   damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
@@ -37,6 +37,8 @@ outputs:
   p_rebound: damper.rebound
   p_compression: damper.compression
   q_piston: piston_orifice.flow
+  q_rebound: damper.flow_rebound
+  q_compression: damper.flow_compression
   p_gas_rebound: accumulator_upper.gas_pressure
   p_gas_compression: accumulator_lower.gas_pressure
   q_cv1: cv1.flow

@@ -5,6 +5,8 @@ ports:
   upper: damper.rod    # to the sprung side: moves +z when the damper extends
   lower: damper.body   # to the unsprung side
   command: ~          # passive: no valve command (the active variants use it)
+  rebound: damper.rebound          # the chambers, for an interconnection or a valve
+  compression: damper.compression
 components:
   damper: {type: hydraulic.cylinder, piston_diameter: $piston_diameter, rod_diameter: $rod_diameter,
            stroke: $stroke, dead_volume_rebound: $dead_volume, dead_volume_compression: $dead_volume,
@@ -23,4 +25,6 @@ outputs:
   p_rebound: damper.rebound
   p_compression: damper.compression
   q_piston: piston_orifice.flow
+  q_rebound: damper.flow_rebound
+  q_compression: damper.flow_compression
   p_gas_rebound: accumulator_upper.gas_pressure

@@ -10,6 +10,7 @@ parameters:
   k_s: 74000 N/m
   spring_preload: 0 N   # spring force at zero deflection (negative: pushing the body up)
   delay: 0 s
+  road_phase: 0 rad
 ports:
   body: spring.b
   hub: spring.a
@@ -18,6 +19,8 @@ ports:
   steer: wheel.steer
   drive: wheel.drive
   acceleration: controller.measurement   # the body's vertical acceleration at the mount
+  rebound: damper.rebound                # the damper's chambers, for an interconnection
+  compression: damper.compression
 components:
   spring: {type: translational.spring, stiffness: $k_s, preload: $spring_preload}
   damper: {subsystem: ../dampers/$damper.yaml}
@@ -26,7 +29,8 @@ components:
   wheel: {subsystem: wheel.yaml, delay: $delay, seed: $seed, m_us: $m_us, k_us: $k_us,
           c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness,
           cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed,
-          road_kind: $road_kind, road_class: $road_class}
+          road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude,
+          road_frequency: $road_frequency, road_phase: $road_phase}
 connections:
   - [spring.b, damper.upper]
   - [spring.a, damper.lower, wheel.hub]

@@ -23,6 +23,8 @@ wheel_inertia: 20 kg*m^2          # chosen: truck wheel and tyre
 speed: 20 m/s          # chosen: 72 km/h
 road_kind: filtered_noise  # the paper's Case 1 road (Eq. 60)
 road_class: C          # Gq(n0) = 256e-6 m^3, the paper's "256 x 10^-6"
+road_amplitude: 0.01 m # sine road (road_kind: sine, paper Eq. 61): amplitude
+road_frequency: 1 Hz   # and frequency; each wheel's phase is a truck parameter
 seed: 1
 steer_angle: 0 rad     # front-axle steer step (0: straight driving)
 steer_time: 1 s

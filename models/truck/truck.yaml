@@ -7,6 +7,16 @@ include_parameters: parameters.yaml
 parameters:
   damper: proposed_hpd
   controller: none                # corner controllers: none, pid or mpc (../controllers)
+  interconnection: link_none      # per axle, left-right: link_none, link_orifices, link_hoses
+  road_delays: 1                  # 0: every axle sees the road at once (a shaker, Case 2)
+  phase_1: 0 rad                  # each wheel's phase on a sine road (Eq. 61)
+  phase_2: 0 rad
+  phase_3: 0 rad
+  phase_4: 0 rad
+  phase_5: 0 rad
+  phase_6: 0 rad
+  phase_7: 0 rad
+  phase_8: 0 rad
   right_track_seed_offset: 1000   # right wheels see another track; 0: a symmetric road
   # Spring preloads so the body rests level with the dampers at mid-stroke: each axle's
   # static load, less the gas force on the damper rods. With four axles the loads are not
@@ -29,14 +39,18 @@ components:
          points_x: [$L1, $L1, $L3, $L3, -$L4, -$L4, -$L2, -$L2],
          points_y: [$half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track],
          points_z: [-$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height]}
-  corner1: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
-  corner2: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
-  corner3: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed}
-  corner4: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_front, spring_preload: $preload_2, delay: ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
-  corner5: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed}
-  corner6: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_3, delay: ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
-  corner7: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed}
-  corner8: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, k_s: $k_s_rear, spring_preload: $preload_4, delay: ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
+  corner1: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_1, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
+  corner2: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_2, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
+  corner3: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_3, k_s: $k_s_front, spring_preload: $preload_2, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed}
+  corner4: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_4, k_s: $k_s_front, spring_preload: $preload_2, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
+  corner5: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_5, k_s: $k_s_rear, spring_preload: $preload_3, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed}
+  corner6: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_6, k_s: $k_s_rear, spring_preload: $preload_3, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
+  corner7: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_7, k_s: $k_s_rear, spring_preload: $preload_4, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed}
+  corner8: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_8, k_s: $k_s_rear, spring_preload: $preload_4, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
+  link1: {subsystem: ../interconnected/$interconnection.yaml}
+  link2: {subsystem: ../interconnected/$interconnection.yaml}
+  link3: {subsystem: ../interconnected/$interconnection.yaml}
+  link4: {subsystem: ../interconnected/$interconnection.yaml}
   arb1: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   arb2: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
   arb3: {type: vehicle.anti_roll_bar, stiffness: $k_ar, track: 2 * $half_track}
@@ -95,6 +109,22 @@ connections:
   - [drive6.p, corner6.drive]
   - [drive7.p, corner7.drive]
   - [drive8.p, corner8.drive]
+  - [corner1.rebound, link1.left_rebound]
+  - [corner1.compression, link1.left_compression]
+  - [corner2.rebound, link1.right_rebound]
+  - [corner2.compression, link1.right_compression]
+  - [corner3.rebound, link2.left_rebound]
+  - [corner3.compression, link2.left_compression]
+  - [corner4.rebound, link2.right_rebound]
+  - [corner4.compression, link2.right_compression]
+  - [corner5.rebound, link3.left_rebound]
+  - [corner5.compression, link3.left_compression]
+  - [corner6.rebound, link3.right_rebound]
+  - [corner6.compression, link3.right_compression]
+  - [corner7.rebound, link4.left_rebound]
+  - [corner7.compression, link4.left_compression]
+  - [corner8.rebound, link4.right_rebound]
+  - [corner8.compression, link4.right_compression]
 outputs:
   body_ax: body.ax
   body_ay: body.ay

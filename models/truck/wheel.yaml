@@ -6,6 +6,7 @@ subsystem: truck_wheel
 include_parameters: parameters.yaml
 parameters:
   delay: 0 s           # this axle's road delay: distance behind axle 1 / speed
+  road_phase: 0 rad    # this wheel's phase on a sine road (Eq. 61)
 ports:
   hub: wheel.p
   x: tyre.x
@@ -14,7 +15,7 @@ ports:
   drive: spin.p        # drive or brake torque acts here (Eq. 33)
 components:
   road: {type: vehicle.road, kind: $road_kind, class: $road_class, speed: $speed, delay: $delay,
-         seed: $seed}
+         seed: $seed, amplitude: $road_amplitude, frequency: $road_frequency, phase: $road_phase}
   tyre: {type: vehicle.tyre, stiffness: $k_us, damping: $c_us, radius: $tyre_radius,
          longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness}
   wheel: {type: translational.mass, mass: $m_us, gravity: true}

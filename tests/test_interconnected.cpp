@@ -1,0 +1,116 @@
+// The roll-plane interconnected trucks (paper Sec. 4.3, Case 2): fluid mass in a closed
+// interconnected circuit, closed links against the standalone truck, and which motions
+// drive flow through a link.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numeric>
+
+#include "tests/simulation_run.hpp"
+
+namespace hpsim {
+namespace {
+
+const std::string kDirectory = std::string(HPSIM_SOURCE_DIR) + "/models/interconnected/";
+
+// A Case 2 truck with the given damper and link, the wheels' phases (radians, corners
+// 1..8) and extra outputs, simulated for `seconds`.
+testing::SimulationRun truck_on_sines(
+    const std::string& damper, const std::string& link, const std::vector<double>& phases,
+    const std::string& outputs, double seconds,
+    const std::vector<std::pair<std::string, std::string>>& overrides = {},
+    const std::string& rtol = "1e-7") {
+  std::string phase_values;
+  for (std::size_t k = 0; k < phases.size(); ++k)
+    phase_values += ", phase_" + std::to_string(k + 1) + ": " + std::to_string(phases[k]) + " rad";
+  const std::string text = R"(
+include_parameters: ../truck/parameters.yaml
+components:
+  truck: {subsystem: ../truck/truck.yaml, damper: )" +
+                           damper + ", interconnection: " + link +
+                           R"(, k_ar: 0 N*m/rad, road_kind: sine,
+          road_delays: 0, road_amplitude: 0.02 m, road_frequency: 1.5 Hz)" +
+                           phase_values + R"(}
+outputs:
+  body_az: truck.body_az
+  roll_acc: truck.roll_acc
+)" + outputs +
+                           "simulation: {t_end: " + std::to_string(seconds) +
+                           " s, output_interval: 5 ms, rtol: " + rtol + ", atol: " + rtol +
+                           ", start: settle}\n";
+  LoadOptions options;
+  options.overrides = overrides;
+  return testing::simulate_model(load_model_from_string(text, kDirectory + "test.yaml", options));
+}
+
+double rms(const std::vector<double>& values, std::size_t from = 0) {
+  double sum = 0.0;
+  for (std::size_t i = from; i < values.size(); ++i) sum += values[i] * values[i];
+  return std::sqrt(sum / static_cast<double>(values.size() - from));
+}
+
+const std::vector<double> kCase2Phases = {0, M_PI / 2, M_PI / 2, 0, 0, M_PI / 2, M_PI / 2, 0};
+
+TEST(Interconnected, FluidMassOfEachClosedCircuitIsConserved) {
+  // Axle 1 of the proposed HPIS: two dampers (chambers and four accumulators) and the two
+  // links form one closed circuit; no fluid enters or leaves it.
+  std::string outputs;
+  for (int k = 1; k <= 2; ++k) {
+    const std::string corner = "truck.corner" + std::to_string(k) + ".damper.";
+    outputs += "  m_cyl_" + std::to_string(k) + ": " + corner + "damper.mass\n";
+    outputs += "  m_up_" + std::to_string(k) + ": " + corner + "accumulator_upper.mass\n";
+    outputs += "  m_low_" + std::to_string(k) + ": " + corner + "accumulator_lower.mass\n";
+  }
+  outputs += "  q_in1: truck.link1.q_in1\n";
+  const auto run =
+      truck_on_sines("proposed_hpd", "link_orifices", kCase2Phases, outputs, 3.0, {}, "1e-10");
+  std::vector<double> total(run.column("m_cyl_1").size(), 0.0);
+  for (const char* name : {"m_cyl_1", "m_up_1", "m_low_1", "m_cyl_2", "m_up_2", "m_low_2"}) {
+    const auto column = run.column(name);
+    for (std::size_t i = 0; i < total.size(); ++i) total[i] += column[i];
+  }
+  const auto [low, high] = std::minmax_element(total.begin(), total.end());
+  // The states are pressures, so the discrete solution keeps the mass to the solver's
+  // tolerances: 1e-9 relative claimed at rtol = atol = 1e-10.
+  EXPECT_LT((*high - *low) / total[0], 1e-9) << "fluid mass " << total[0] << " kg";
+  EXPECT_GT(rms(run.column("q_in1")), 1e-5);  // and fluid does move between the dampers
+}
+
+TEST(Interconnected, ClosedLinksGiveTheStandaloneResponse) {
+  // Links with a 1 um orifice pass no fluid to speak of: the proposed HPIS is then the
+  // standalone truck.
+  std::vector<std::pair<std::string, std::string>> closed;
+  for (int axle = 1; axle <= 4; ++axle) {
+    closed.emplace_back("truck.link" + std::to_string(axle) + ".interconnect_diameter", "1 um");
+  }
+  const auto linked =
+      truck_on_sines("proposed_hpd", "link_orifices", kCase2Phases, "", 3.0, closed);
+  const auto standalone = truck_on_sines("proposed_hpd", "link_none", kCase2Phases, "", 3.0);
+  const auto a = linked.column("body_az"), b = standalone.column("body_az");
+  ASSERT_EQ(a.size(), b.size());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) largest = std::max(largest, std::fabs(a[i] - b[i]));
+  EXPECT_LT(largest, 1e-3 * rms(b)) << "RMS " << rms(b);
+}
+
+TEST(Interconnected, BounceDrivesFlowAcrossTheLinksAndRollLittle) {
+  // Each link joins one damper's rebound chamber to the other's compression chamber. In
+  // bounce (both wheels alike) one end is compressed while the other expands: fluid
+  // crosses. In roll (the sides in antiphase) both ends are compressed together: little
+  // crosses.
+  const std::string outputs = "  q_in1: truck.link1.q_in1\n  q_in2: truck.link1.q_in2\n";
+  const std::vector<double> bounce(8, 0.0);
+  const std::vector<double> roll = {0, M_PI, 0, M_PI, 0, M_PI, 0, M_PI};
+  const auto in_bounce = truck_on_sines("hydro_pneumatic", "link_orifices", bounce, outputs, 4.0);
+  const auto in_roll = truck_on_sines("hydro_pneumatic", "link_orifices", roll, outputs, 4.0);
+  const std::size_t settled = 200;  // after 1 s
+  const double bounce_flow = rms(in_bounce.column("q_in1"), settled);
+  const double roll_flow = rms(in_roll.column("q_in1"), settled);
+  EXPECT_GT(bounce_flow, 5.0 * roll_flow) << bounce_flow << " vs " << roll_flow;
+  std::cout << "link 1 RMS flow: bounce " << bounce_flow << ", roll " << roll_flow << " m^3/s\n";
+}
+
+}  // namespace
+}  // namespace hpsim
