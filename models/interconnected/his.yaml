@@ -2,15 +2,17 @@
 # Paper Case 2 (Sec. 6): no anti-roll bars; every wheel on a sine (Eq. 61), 90 degrees
 # ahead on axle 1 right, axle 2 left, axle 3 right and axle 4 left; no road delay
 # between axles. Amplitude and frequency chosen (the paper gives neither), see
-# docs/reproduction.md ("Interconnected suspensions").
+# docs/reproduction.md ("Interconnected suspensions"). Through-rod dampers carry no static gas
+# force, so the spring preloads take none (rod_gas_force: 0 N).
 model: interconnected_his
 include_parameters: ../truck/parameters.yaml
 parameters:
   sine_amplitude: 0.02 m
-  sine_frequency: 1.5 Hz
+  sine_frequency: 1 Hz
   quarter_turn: pi / 2 * 1 rad
 components:
   truck: {subsystem: ../truck/truck.yaml, damper: hydraulic, interconnection: link_orifices, k_ar: 0 N*m/rad,
+          rod_gas_force: 0 N,
           road_kind: sine, road_delays: 0, road_amplitude: $sine_amplitude,
           road_frequency: $sine_frequency, phase_2: $quarter_turn, phase_3: $quarter_turn,
           phase_6: $quarter_turn, phase_7: $quarter_turn, speed: $speed, seed: $seed}

@@ -7,7 +7,7 @@ model: interconnected_proposed_hpis
 include_parameters: ../truck/parameters.yaml
 parameters:
   sine_amplitude: 0.02 m
-  sine_frequency: 1.5 Hz
+  sine_frequency: 1 Hz
   quarter_turn: pi / 2 * 1 rad
 components:
   truck: {subsystem: ../truck/truck.yaml, damper: proposed_hpd, interconnection: link_orifices, k_ar: 0 N*m/rad,
