@@ -11,6 +11,23 @@ endif()
 
 option(HPSIM_BUILD_TESTS "Build the test suite" ON)
 option(HPSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(HPSIM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HPSIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies HPSIM_SANITIZE)" OFF)
+
+if(HPSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HPSIM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(HPSIM_SANITIZE ON)
+  # Coverage instrumentation everywhere; the fuzzer's main only in the fuzz targets.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(HPSIM_SANITIZE)
+  # Undefined behaviour stops the program, so a test or a fuzz run cannot pass over it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(SUNDIALS REQUIRED CONFIG COMPONENTS ida kinsol nvecserial sunmatrixsparse
              sunmatrixdense sunlinsolklu sunlinsoldense)
@@ -80,9 +97,14 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/hpsimConfig.cmake ${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
 
-if(HPSIM_BUILD_TESTS)
+if(HPSIM_BUILD_TESTS OR HPSIM_FUZZ)
   enable_testing()
+endif()
+if(HPSIM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(HPSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(HPSIM_BUILD_BENCHMARKS)

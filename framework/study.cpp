@@ -245,6 +245,10 @@ std::string Study::model_path(const VariantSpec& variant) const {
              : (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
 }
 
+namespace {
+Study study_from_yaml(const YAML::Node& root, const std::string& path);
+}  // namespace
+
 Study load_study(const std::string& path) {
   YAML::Node root;
   try {
@@ -255,6 +259,22 @@ Study load_study(const std::string& path) {
     throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
                      "malformed YAML: " + error.msg);
   }
+  return study_from_yaml(root, path);
+}
+
+Study load_study_from_string(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
+                     "malformed YAML: " + error.msg);
+  }
+  return study_from_yaml(root, path);
+}
+
+namespace {
+Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) fail(path, root, "a study must be a YAML map with 'variants:' and 'metrics:'");
   static const std::set<std::string> kKeys = {"study", "description", "variants", "baseline",
                                               "sweep", "repeats",     "metrics",  "settings"};
@@ -358,6 +378,7 @@ Study load_study(const std::string& path) {
   }
   return study;
 }
+}  // namespace
 
 CaseResult run_case(const Study& study, const StudyCase& study_case, const std::string& directory) {
   const std::string folder = case_directory(directory, study_case);

@@ -63,6 +63,8 @@ struct Study {
 
 // Throws ModelError (file:line:column) for any error in the study file.
 Study load_study(const std::string& path);
+// The same from text; model paths are relative to `path`, which need not exist.
+Study load_study_from_string(const std::string& text, const std::string& path);
 
 struct CaseResult {
   bool ok = false;
