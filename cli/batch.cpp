@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framework/study.hpp"
+#include "solvers/simulator.hpp"
 
 #ifdef HPSIM_WITH_MPI
 #include <mpi.h>
@@ -87,7 +88,8 @@ int run_batch(const BatchOptions& options) {
     return 2;
   }
 #endif
-  const Study study = load_study(options.study);
+  Study study = load_study(options.study);
+  if (options.max_wall > 0.0) study.max_wall = options.max_wall;
   const std::vector<StudyCase> all = study.cases();
   const std::string directory =
       options.output_directory.empty() ? study.name + "_results" : options.output_directory;
@@ -105,19 +107,39 @@ int run_batch(const BatchOptions& options) {
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   Progress progress(mine.size(), ranks.rank);
   std::atomic<std::size_t> next{0};
+  std::atomic<int> resumed{0};
+  std::exception_ptr interruption;
+  std::mutex interruption_mutex;
   auto worker = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
       const auto start = std::chrono::steady_clock::now();
-      const CaseResult result = run_case(study, *mine[i], directory);
-      progress.finished(
-          mine[i]->name, result.ok, result.error,
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      // --resume: a case whose metrics are complete is kept; a failed one runs again.
+      if (options.resume) {
+        if (const auto previous = read_case(study, *mine[i], directory); previous && previous->ok) {
+          ++resumed;
+          progress.finished(mine[i]->name, true, "", 0.0);
+          continue;
+        }
+      }
+      try {
+        const CaseResult result = run_case(study, *mine[i], directory);
+        progress.finished(
+            mine[i]->name, result.ok, result.error,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      } catch (const InterruptedError&) {
+        const std::lock_guard<std::mutex> lock(interruption_mutex);
+        if (!interruption) interruption = std::current_exception();
+        next = mine.size();  // start no further case
+      }
     }
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t)
     threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
+  // Interrupted: the finished cases stay (`--resume` keeps them), no summary is written.
+  if (interruption) std::rethrow_exception(interruption);
+  if (resumed > 0) std::cout << fmt::format("{} complete cases kept (--resume)\n", resumed.load());
 
   long failed = static_cast<long>(progress.failed());
 #ifdef HPSIM_WITH_MPI

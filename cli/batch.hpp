@@ -12,6 +12,8 @@ struct BatchOptions {
   int jobs = 0;         // 0: all cores
   int shard_index = 0;  // 1-based; 0: no sharding
   int shard_count = 0;
+  bool resume = false;    // keep cases whose metrics are complete
+  double max_wall = 0.0;  // s per case; 0: the study's setting or none
 };
 
 // Returns the exit status: 0 when every case of this process's share succeeded.

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -43,9 +44,22 @@ std::vector<std::pair<std::string, std::string>> parse_overrides(
   return overrides;
 }
 
-LoadOptions make_options(const std::vector<std::string>& settings, const std::string& t_end) {
+// "30 s" -> seconds, for the --max-wall options.
+double wall_limit(const std::string& text) {
+  try {
+    const double seconds = hpsim::parse_value_as(text, "s");
+    if (seconds > 0.0) return seconds;
+  } catch (const hpsim::UnitError& error) {
+    throw CLI::ValidationError("--max-wall", error.what());
+  }
+  throw CLI::ValidationError("--max-wall", "the limit must be > 0");
+}
+
+LoadOptions make_options(const std::vector<std::string>& settings, const std::string& t_end,
+                         const std::string& max_wall = "") {
   LoadOptions options;
   options.overrides = parse_overrides(settings);
+  if (!max_wall.empty()) options.max_wall = wall_limit(max_wall);
   if (!t_end.empty()) {
     try {
       options.t_end = hpsim::parse_value_as(t_end, "s");
@@ -372,7 +386,14 @@ int command_describe(const std::string& type_name, bool all, bool markdown) {
 
 }  // namespace
 
+extern "C" void on_termination_signal(int signal_number) {
+  hpsim::request_interruption(signal_number);
+}
+
 int main(int argc, char** argv) {
+  // SIGINT and SIGTERM end a run cleanly (no partial CSV or summary) instead of killing it.
+  std::signal(SIGINT, on_termination_signal);
+  std::signal(SIGTERM, on_termination_signal);
   CLI::App app{"hpsim: 1-D multiphysics models as YAML netlists, solved as one DAE with IDA"};
   app.require_subcommand(1);
 
@@ -390,6 +411,9 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output_path, "CSV file (default: <model name>.csv)");
   run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
+  std::string max_wall;
+  run->add_option("--max-wall", max_wall,
+                  "stop with an error after this much wall time, e.g. '60 s'");
   run->add_flag("-q,--quiet", quiet, "print nothing on success");
   bool metrics = false;
   std::string metrics_from;
@@ -437,6 +461,10 @@ int main(int argc, char** argv) {
   batch->add_option("-o,--output", batch_options.output_directory,
                     "results folder (default: <study>_results)");
   batch->add_option("--shard", shard, "run only shard k of N (k/N), for job arrays; then `merge`");
+  batch->add_flag("--resume", batch_options.resume,
+                  "keep the cases whose results are complete (an interrupted batch goes on)");
+  std::string batch_max_wall;
+  batch->add_option("--max-wall", batch_max_wall, "wall-time limit per case, e.g. '10 min'");
   add_plugin_option(batch);
 
   std::string merge_study, merge_output;
@@ -525,8 +553,8 @@ int main(int argc, char** argv) {
   try {
     for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
     if (run->parsed())
-      return command_run(model_path, output_path, make_options(settings, t_end), quiet, metrics,
-                         metrics_from);
+      return command_run(model_path, output_path, make_options(settings, t_end, max_wall), quiet,
+                         metrics, metrics_from);
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
@@ -545,6 +573,7 @@ int main(int argc, char** argv) {
                                      fmt::format("'{}' is not k/N with 1 <= k <= N", shard));
         }
       }
+      if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
       return hpsim::cli::run_batch(batch_options);
     }
     if (linearize->parsed())
@@ -558,6 +587,10 @@ int main(int argc, char** argv) {
     return command_list();
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
+  } catch (const hpsim::InterruptedError& error) {
+    // The recorders' destructors have removed their unfinished files by now.
+    std::cerr << "hpsim: " << error.what() << "; no partial results were kept\n";
+    return 128 + hpsim::interruption_signal();
   } catch (const std::exception& error) {
     std::cerr << "hpsim: error: " << error.what() << "\n";
     return 1;

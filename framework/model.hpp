@@ -71,6 +71,7 @@ struct SimulationSettings {
   double max_step = 0.0;               // 0: no limit
   double initial_step = 0.0;           // 0: chosen by IDA
   long long max_steps = 100000;        // per output interval
+  double max_wall = 0.0;               // s of wall time for the run; 0: no limit
   std::string linear_solver = "auto";  // auto | klu | dense
   bool start_at_equilibrium = false;   // start: equilibrium -> static solve before t_start
   bool start_settled = false;          // start: settle -> damped pseudo-transient first

@@ -1294,6 +1294,9 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         if (!(tolerance > 0 && tolerance < 1))
           fail(it->second, fmt::format("{} must be in (0, 1)", key));
         (key == "rtol" ? settings.rtol : settings.atol) = tolerance;
+      } else if (key == "max_wall") {
+        settings.max_wall = real_setting(node, key, "s");
+        if (!(settings.max_wall > 0)) fail(it->second, "max_wall must be > 0");
       } else if (key == "max_step") {
         settings.max_step = real_setting(node, key, "s");
         if (!(settings.max_step > 0)) fail(it->second, "max_step must be > 0");
@@ -1328,14 +1331,16 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
           fail(it->second, "linear_solver must be auto, klu or dense");
         }
       } else {
-        fail(it->first, fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
-                                    "output_interval, rtol, atol, max_step, initial_step, "
-                                    "max_steps, linear_solver, start, settle_time, settle_damping)",
-                                    key));
+        fail(it->first,
+             fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
+                         "output_interval, rtol, atol, max_step, initial_step, max_wall, "
+                         "max_steps, linear_solver, start, settle_time, settle_damping)",
+                         key));
       }
     }
   }
   if (options_.t_end) settings.t_end = *options_.t_end;
+  if (options_.max_wall) settings.max_wall = *options_.max_wall;
   if (!(settings.t_end > settings.t_start)) {
     // Point at the value that was given last: --t-end, else t_end, else t_start.
     SourceLocation location{file_, 0, 0};

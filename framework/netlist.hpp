@@ -14,7 +14,8 @@ struct LoadOptions {
   // `--set name=value`: a model parameter ("ms") or a component parameter
   // ("body.mass"); the value is netlist text ("2000 kg").
   std::vector<std::pair<std::string, std::string>> overrides;
-  std::optional<double> t_end;  // overrides simulation.t_end
+  std::optional<double> t_end;     // overrides simulation.t_end
+  std::optional<double> max_wall;  // overrides simulation.max_wall [s]
 };
 
 // Throws ModelError naming file:line:column for every error in the netlist.

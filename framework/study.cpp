@@ -367,9 +367,12 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
           study.t_end = parse_value_as(it->second.Scalar(), "s");
         } else if (key == "metrics_from") {
           study.metrics_from = parse_value_as(it->second.Scalar(), "s");
+        } else if (key == "max_wall") {
+          study.max_wall = parse_value_as(it->second.Scalar(), "s");
+          if (!(study.max_wall > 0.0)) fail(path, it->second, "'max_wall' must be > 0");
         } else {
           fail(path, it->first,
-               fmt::format("unknown setting '{}' (known: t_end, metrics_from)", key));
+               fmt::format("unknown setting '{}' (known: t_end, metrics_from, max_wall)", key));
         }
       } catch (const UnitError& error) {
         fail(path, it->second, fmt::format("setting '{}': {}", key, error.what()));
@@ -389,6 +392,7 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     LoadOptions options;
     options.overrides = study_case.overrides;
     options.t_end = study.t_end;
+    if (study.max_wall > 0.0) options.max_wall = study.max_wall;
     const Model model = load_model(study.model_path(study.variants[study_case.variant]), options);
     System system(model);
     CsvRecorder csv((std::filesystem::path(folder) / "result.csv").string(), model.outputs);
@@ -415,6 +419,8 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     }
     write_atomically((std::filesystem::path(folder) / "metrics.csv").string(), text);
     result.ok = true;
+  } catch (const InterruptedError&) {
+    throw;  // not the case's failure: the batch stops
   } catch (const std::exception& error) {
     result.ok = false;
     result.error = error.what();

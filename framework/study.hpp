@@ -54,6 +54,7 @@ struct Study {
   std::vector<MetricSpec> metrics;
   std::optional<double> t_end;
   double metrics_from = 0.0;
+  double max_wall = 0.0;  // s of wall time per case; 0: no limit
 
   std::vector<StudyCase> cases() const;
   int points() const;

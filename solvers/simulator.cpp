@@ -10,7 +10,10 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <numeric>
@@ -27,8 +30,14 @@ constexpr int kDenseThreshold = 12;
 // Zero crossings at one instant beyond this count are chattering, not physics.
 constexpr int kMaxEventsAtOneInstant = 100;
 
+std::atomic<int> pending_signal{0};
+
 struct CallbackData {
   System* system = nullptr;
+  std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
+  double max_wall = 0.0;  // s; 0: no limit
+  long residuals = 0;
+  double time_reached = 0.0;
   bool sparse = true;
   std::vector<double> sparse_values;  // dense path: CSC values before scattering
   std::exception_ptr exception;
@@ -38,6 +47,24 @@ struct CallbackData {
 int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
   auto* data = static_cast<CallbackData*>(user);
   try {
+    // Checked here, not only between outputs, so that a run stuck in tiny steps inside one
+    // output interval still stops; the clock is read every 64 residuals.
+    if (const int signal_number = pending_signal.load(std::memory_order_relaxed)) {
+      throw InterruptedError(fmt::format("interrupted by signal {} at t = {:.9g} s", signal_number,
+                                         static_cast<double>(t)));
+    }
+    if (data->max_wall > 0.0 && ++data->residuals % 64 == 0) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - data->wall_start)
+              .count();
+      if (elapsed > data->max_wall) {
+        throw SimulationError(fmt::format(
+            "simulation stopped at t = {:.9g} s: wall-time limit of {:g} s reached\nhint: the "
+            "step may have collapsed (see `hpsim run` statistics of a shorter run), or raise "
+            "the limit (--max-wall, or the study's max_wall setting)",
+            static_cast<double>(t), data->max_wall));
+      }
+    }
     const bool finite = data->system->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                                                N_VGetArrayPointer(r));
     return finite ? 0 : 1;  // 1: recoverable, IDA retries with a smaller step
@@ -145,6 +172,7 @@ class Integrator {
     std::copy(system.start_yp().begin(), system.start_yp().end(), N_VGetArrayPointer(yp_));
     ida_ = IDACreate(context_);
     check(IDASetErrHandlerFn(ida_, error_handler, &data_), "IDASetErrHandlerFn");
+    data_.max_wall = settings.max_wall;
     check(IDAInit(ida_, residual_callback, settings.t_start, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, &data_), "IDASetUserData");
     N_Vector atol = N_VNew_Serial(n, context_);
@@ -456,6 +484,12 @@ class Integrator {
 };
 
 }  // namespace
+
+void request_interruption(int signal_number) {
+  pending_signal.store(signal_number == 0 ? SIGINT : signal_number, std::memory_order_relaxed);
+}
+
+int interruption_signal() { return pending_signal.load(std::memory_order_relaxed); }
 
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink) {
   Integrator integrator(system, settings);

@@ -46,7 +46,21 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Integrates `system` over model.settings, recording outputs into `sink`.
+// A run stopped from outside: SIGINT or SIGTERM (see request_interruption).
+class InterruptedError : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
+// Asks every running simulation to stop at its next residual evaluation with an
+// InterruptedError; async-signal-safe (a signal handler may call it).
+void request_interruption(int signal_number);
+// The signal that request_interruption() was called with, 0 if none.
+int interruption_signal();
+
+// Integrates `system` over model.settings, recording outputs into `sink`. Throws
+// SimulationError when it fails or exceeds settings.max_wall, InterruptedError when
+// interrupted.
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink);
 
 // The consistent start state (y, y') at t_start, after `start: equilibrium` or `settle`.

@@ -5,3 +5,5 @@ ports:
   command: zero.y
 components:
   zero: {type: signal.constant, value: 0}
+outputs:
+  command: zero.y

@@ -8,6 +8,8 @@ ports:
   upper: hpd.upper
   lower: hpd.lower
   command: valve.u
+  rebound: hpd.rebound          # the chambers, for an interconnection
+  compression: hpd.compression
 components:
   hpd: {subsystem: proposed_hpd.yaml}
   valve: {type: hydraulic.servo_valve, max_area: $valve_area, natural_frequency: $valve_frequency,

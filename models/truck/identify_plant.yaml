@@ -1,6 +1,7 @@
 # The identification experiment for the MPC's prediction model (paper Sec. 5.2): the
 # active truck on a flat road at its speed, the valve of corner 1 (axle 1 left) driven by
-# a random binary command, the other valves closed. models/truck/identify_plant.sh runs
+# a random binary command (--set truck.corner1.controller=excitation; without it every
+# valve stays closed), the other valves closed. models/truck/identify_plant.sh runs
 # it and identifies corner_plant.yaml from command_1 -> accel_1 (ARX, equation error:
 # its innovations gain lets the MPC's estimator follow the measured acceleration).
 model: truck_identify_plant
@@ -9,7 +10,7 @@ components:
   truck: {subsystem: truck.yaml, damper: active_proposed_hpd, controller: zero, road_kind: sine,
           speed: $speed, seed: $seed}
 outputs:
-  command_1: truck.corner1.controller.command.y
+  command_1: truck.corner1.controller.command
   accel_1: truck.body.az1
   body_az: truck.body_az
 simulation: {t_end: 20 s, output_interval: 10 ms, rtol: 1e-5, start: settle}
