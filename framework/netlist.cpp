@@ -617,7 +617,9 @@ void Loader::load_ports(const YAML::Node& node) {
     if (it->second.IsNull()) continue;
     std::vector<YAML::Node> targets;
     if (it->second.IsSequence()) {
-      for (const YAML::Node& target : it->second) targets.push_back(target);
+      // A copy: `it->second` lives in a temporary that a range-for would outlive.
+      const YAML::Node list = it->second;
+      for (const YAML::Node& target : list) targets.push_back(target);
     } else {
       targets.push_back(it->second);
     }
@@ -796,8 +798,11 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     try {
       instance.component = construct_component(*type, reader);
     } catch (const ModelError& error) {
-      // A misspelt parameter first shows up as a missing required one: name it too.
-      throw ModelError(error.where(), error.message() + unknown_parameters_note(entry, *type));
+      // A misspelt parameter first shows up as a missing required one: name it too. (Only
+      // then: which parameters exist can depend on others, a valve's `law` for one.)
+      const bool missing = error.message().find("missing required parameter") != std::string::npos;
+      throw ModelError(error.where(),
+                       error.message() + (missing ? unknown_parameters_note(entry, *type) : ""));
     } catch (const std::exception& error) {
       fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
     }

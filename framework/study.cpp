@@ -40,6 +40,7 @@ const std::set<std::string> kStatistics = {"rms",
                                            "loop_hysteresis_compression"};
 
 SourceLocation located(const std::string& file, const YAML::Node& node) {
+  if (!node.IsDefined()) return SourceLocation{file, 0, 0};  // a missing key has no mark
   const YAML::Mark mark = node.Mark();
   return mark.is_null() ? SourceLocation{file, 0, 0}
                         : SourceLocation{file, mark.line + 1, mark.column + 1};
@@ -53,6 +54,14 @@ SourceLocation located(const std::string& file, const YAML::Node& node) {
 std::string scalar(const std::string& file, const YAML::Node& node, const std::string& what) {
   if (!node || !node.IsScalar()) fail(file, node, what + " must be a value");
   return node.Scalar();
+}
+
+// The scalar at `key` of map `entry`; a missing key is an error located at the entry.
+std::string required(const std::string& file, const YAML::Node& entry, const std::string& key,
+                     const std::string& what) {
+  const YAML::Node node = entry[key];
+  if (!node.IsDefined()) fail(file, entry, fmt::format("{} is missing ('{}:')", what, key));
+  return scalar(file, node, what);
 }
 
 Overrides read_overrides(const std::string& file, const YAML::Node& node) {
@@ -78,7 +87,9 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const s
            fmt::format("'{}' values must be a non-empty list", it->first.Scalar()));
     }
     std::vector<std::string> values;
-    for (const YAML::Node& value : it->second) values.push_back(scalar(file, value, "a value"));
+    // A copy: `it->second` lives in a temporary that a range-for would outlive.
+    const YAML::Node list = it->second;
+    for (const YAML::Node& value : list) values.push_back(scalar(file, value, "a value"));
     lists.emplace_back(it->first.Scalar(), values);
   }
   return lists;
@@ -296,8 +307,8 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   std::set<std::string> names;
   for (const YAML::Node& entry : variants) {
     if (!entry.IsMap()) fail(path, entry, "a variant must be a map {name: ..., model: ...}");
-    VariantSpec variant{scalar(path, entry["name"], "a variant's 'name'"),
-                        scalar(path, entry["model"], "a variant's 'model'"),
+    VariantSpec variant{required(path, entry, "name", "a variant's 'name'"),
+                        required(path, entry, "model", "a variant's 'model'"),
                         read_overrides(path, entry["set"])};
     if (!names.insert(variant.name).second) {
       fail(path, entry["name"], fmt::format("duplicate variant name '{}'", variant.name));
@@ -329,15 +340,16 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   for (const YAML::Node& entry : metrics) {
     if (!entry.IsMap()) fail(path, entry, "a metric must be a map {output: ..., statistic: ...}");
     MetricSpec metric;
-    metric.output = scalar(path, entry["output"], "a metric's 'output'");
-    metric.statistic = entry["statistic"] ? scalar(path, entry["statistic"], "'statistic'") : "rms";
+    metric.output = required(path, entry, "output", "a metric's 'output'");
+    metric.statistic =
+        entry["statistic"] ? required(path, entry, "statistic", "'statistic'") : "rms";
     if (kStatistics.count(metric.statistic) == 0) {
       std::string known;
       for (const auto& s : kStatistics) known += (known.empty() ? "" : ", ") + s;
       fail(path, entry["statistic"],
            fmt::format("unknown statistic '{}' (known: {})", metric.statistic, known));
     }
-    metric.name = entry["name"] ? scalar(path, entry["name"], "'name'")
+    metric.name = entry["name"] ? required(path, entry, "name", "'name'")
                                 : metric.output + "_" + metric.statistic;
     if (!metric_names.insert(metric.name).second) {
       fail(path, entry, fmt::format("duplicate metric name '{}'", metric.name));
@@ -352,7 +364,7 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
       fail(path, entry, fmt::format("metric '{}': loop statistics need a 'period'", metric.name));
     }
     if (entry["better"]) {
-      const std::string better = scalar(path, entry["better"], "'better'");
+      const std::string better = required(path, entry, "better", "'better'");
       if (better != "lower" && better != "higher")
         fail(path, entry["better"], "'better' is lower or higher");
       metric.lower_is_better = better == "lower";

@@ -243,6 +243,42 @@ simulation: {t_end: 4 s, output_interval: 10 ms, rtol: 1e-10, atol: 1e-12}
   EXPECT_NE(missing.err.find("v"), std::string::npos) << missing.err;
 }
 
+TEST_F(Cli, MaxWallStopsARunWithAClearErrorAndNoFile) {
+  const std::string truck =
+      std::string(HPSIM_SOURCE_DIR) + "/models/truck/passive_proposed_hpd.yaml";
+  const CommandResult run = hpsim({"run", truck, "-o", "out.csv", "--max-wall", "0.2 s"});
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.err.find("wall-time limit of 0.2 s reached"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("hint:"), std::string::npos) << run.err;
+  EXPECT_TRUE(files().empty()) << "no partial CSV";
+  const CommandResult bad = hpsim({"run", truck, "--max-wall", "2 kg"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--max-wall"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, SigintAndSigtermLeaveNoPartialOutput) {
+  const std::string truck =
+      std::string(HPSIM_SOURCE_DIR) + "/models/truck/passive_proposed_hpd.yaml";
+  for (const char* signal_name : {"INT", "TERM"}) {
+    std::string command = "cd ";
+    command.append(shell_quote(work().string()))
+        .append(" && (")
+        .append(shell_quote(HPSIM_CLI_PATH));
+    command.append(" run ").append(shell_quote(truck)).append(" -o out.csv 2> err.txt & pid=$!; ");
+    command.append("sleep 1; kill -")
+        .append(signal_name)
+        .append(" $pid; wait $pid; echo $? > status)");
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    const std::string status = read_text(work() / "status");
+    EXPECT_EQ(std::stoi(status), std::string(signal_name) == "INT" ? 130 : 143) << status;
+    EXPECT_NE(read_text(work() / "err.txt").find("no partial results were kept"), std::string::npos)
+        << read_text(work() / "err.txt");
+    EXPECT_EQ(files(), (std::set<std::string>{"err.txt", "status"})) << "only the test's own files";
+    fs::remove(work() / "err.txt");
+    fs::remove(work() / "status");
+  }
+}
+
 TEST_F(Cli, ListAndDescribe) {
   const CommandResult list = hpsim({"list"});
   ASSERT_EQ(list.exit_code, 0) << list.err;

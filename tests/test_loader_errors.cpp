@@ -90,6 +90,42 @@ TEST(LoaderErrors, ValueOutOfBounds) {
                "net.yaml:2:42", {"component 'body'", "parameter 'mass'", "-3 kg", "> 0"});
 }
 
+TEST(LoaderErrors, PhysicalBoundsAcrossParameters) {
+  // Bounds that tie parameters together, each named with what it needs.
+  expect_error(R"(components:
+  c: {type: hydraulic.cylinder, piston_diameter: 60 mm, rod_diameter: 30 mm, stroke: 0.2 m, z0: 0.15 m}
+)",
+               "net.yaml:2:97", {"component 'c'", "parameter 'z0'", "within the stroke"});
+  expect_error(R"(components:
+  body: {type: vehicle.rigid_body, mass: 1 kg, inertia_xx: 1 kg*m^2, inertia_yy: 1 kg*m^2,
+         inertia_zz: 1 kg*m^2, inertia_xz: 2 kg*m^2, points_x: [0], points_y: [0], points_z: [0]}
+)",
+               "net.yaml:3:44", {"parameter 'inertia_xz'", "positive definite"});
+  expect_error(R"(components:
+  road: {type: vehicle.road, kind: sine, delay: -1 s}
+)",
+               "net.yaml:2:49", {"parameter 'delay'", ">= 0"});
+  expect_error(R"(components:
+  v: {type: hydraulic.check_valve, law: orifice, cracking_pressure: 5 bar, saturation_pressure: 4 bar, diameter: 3 mm}
+)",
+               "net.yaml:2:97",
+               {"component 'v'", "parameter 'saturation_pressure'", "above the cracking pressure"});
+  EXPECT_EQ(load_error(R"(components:
+  v: {type: hydraulic.check_valve, law: orifice, cracking_pressure: 5 bar, saturation_pressure: 4 bar, diameter: 3 mm}
+)")
+                .find("unknown parameters"),
+            std::string::npos)
+      << "the law-dependent parameters are known";
+  expect_error(R"(components:
+  a: {type: hydraulic.accumulator, volume: 1 L, precharge: 50 bar, gamma: 0.9}
+)",
+               "net.yaml:2:75", {"parameter 'gamma'", "in [1, 1.67]"});
+  expect_error(R"(components:
+  o: {type: hydraulic.orifice, diameter: 1 mm, cq_max: 1.2}
+)",
+               "net.yaml:2:56", {"parameter 'cq_max'", "in (0, 1]"});
+}
+
 TEST(LoaderErrors, UnknownUnit) {
   // The column is that of the unit inside the value; inside the quotes when quoted.
   expect_error(R"(components:

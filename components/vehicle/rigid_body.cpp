@@ -51,6 +51,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
     inertia_[1] = b.real("inertia_yy", "kg*m^2", std::nullopt, Bounds::positive(), "pitch inertia");
     inertia_[2] = b.real("inertia_zz", "kg*m^2", std::nullopt, Bounds::positive(), "yaw inertia");
     inertia_xz_ = b.real("inertia_xz", "kg*m^2", 0.0, Bounds::any(), "product of inertia");
+    b.require(inertia_xz_ * inertia_xz_ < inertia_[0] * inertia_[2], "inertia_xz",
+              "makes the inertia tensor not positive definite (needs I_xz^2 < I_xx I_zz)");
     gravity_ = b.boolean("gravity", true, "weight along world -z") ? kStandardGravity : 0.0;
     acceleration_outputs_ = b.boolean(
         "acceleration_outputs", false,

@@ -34,7 +34,8 @@ class Road final : public ComponentBase<Road> {
   explicit Road(Builder& b) {
     const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},
                                       "random_steps", "profile kind");
-    delay_ = b.real("delay", "s", 0.0, Bounds::any(), "time delay (axle distance / speed)");
+    delay_ =
+        b.real("delay", "s", 0.0, Bounds::non_negative(), "time delay (axle distance / speed)");
     const auto seed =
         static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
     output_ = b.signal_output("y", "road height [m]");

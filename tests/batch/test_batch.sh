@@ -59,6 +59,34 @@ check "the good cases ran" test -s "$work/failing/cases/good__spring.stiffness_4
 check "the bad parameter is named" grep -q "out of bounds" "$work/failing/cases/bad_parameter__spring.stiffness_100N_m/error.txt"
 check "the summary lists the failures" grep -q "Cases without results" "$work/failing/summary.md"
 
+# --resume keeps complete cases and gives the same summary.
+"$hpsim" batch "$study" -j 2 -o "$work/j1" --resume > "$work/resume.log" 2>&1
+check "--resume keeps every complete case" grep -q "3 complete cases kept" "$work/resume.log"
+cp "$work/j2/summary.csv" "$work/before.csv"
+check "--resume gives the same summary" cmp "$work/j1/summary.csv" "$work/before.csv"
+# A failed case is run again by --resume (it failed before; it fails again here).
+"$hpsim" batch "$source_dir/tests/batch/failing_study.yaml" -j 2 -o "$work/failing" --resume > "$work/failing_resume.log" 2>&1
+check "--resume runs the failed cases again" grep -q "bad_parameter" "$work/failing_resume.log"
+
+# SIGTERM stops a batch: no summary, no half-written case files; --resume finishes it.
+slow="$source_dir/models/studies/table1_quarter_car_seeds.yaml"
+"$hpsim" batch "$slow" -j 2 -o "$work/stopped" > "$work/stopped.log" 2>&1 &
+pid=$!
+sleep 2
+kill -TERM "$pid"
+wait "$pid"
+status=$?
+check "a stopped batch exits with 128 + SIGTERM ($status)" test "$status" -eq 143
+check "a stopped batch writes no summary" test ! -e "$work/stopped/summary.csv"
+check "a stopped batch leaves no temporary files" bash -c "! find '$work/stopped' -name '*.tmp*' | grep -q ."
+check "every case left behind is complete" bash -c "for d in '$work'/stopped/cases/*/; do if [ -e \"\$d/result.csv\" ] && [ ! -e \"\$d/metrics.csv\" ]; then exit 1; fi; done"
+check "--resume finishes the stopped batch" "$hpsim" batch "$slow" -j 2 -o "$work/stopped" --resume
+check "the resumed summary exists" test -s "$work/stopped/summary.csv"
+
+# A wall-time limit per case fails the case, not the batch.
+"$hpsim" batch "$study" -j 2 -o "$work/walled" --max-wall "1 ms" > "$work/walled.log" 2>&1
+check "--max-wall fails the cases that take longer" grep -rq "wall-time limit" "$work/walled/cases"
+
 # Plots of the study and of its runs.
 check "bar chart of the summary" "$hpsim" plot bars "$work/j1/summary.csv" -o "$work/bars.png"
 check "time responses across variants" "$hpsim" plot time "$work/j1/cases/hydraulic/result.csv" \

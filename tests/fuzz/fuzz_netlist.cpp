@@ -23,8 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<double> values(system.nonzeros());
     system.residual(model.settings.t_start, system.start_y().data(), system.start_yp().data(),
                     residual.data());
-    system.jacobian(model.settings.t_start, system.start_y().data(), system.start_yp().data(),
-                    1.0, values.data());
+    system.jacobian(model.settings.t_start, system.start_y().data(), system.start_yp().data(), 1.0,
+                    values.data());
   } catch (const hpsim::ModelError&) {
   } catch (const hpsim::UnitError&) {
   } catch (const hpsim::ExpressionError&) {

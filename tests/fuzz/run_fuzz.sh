@@ -4,10 +4,11 @@
 # New corpus entries go to WORK_DIR/corpus/TARGET, never into the source tree; a crash
 # input is written to WORK_DIR/crash-* and the script fails.
 set -euo pipefail
-fuzzer=$1 target=$2 source=$3 work=$4 seconds=$5
+fuzzer=$(realpath "$1") target=$2 source=$(realpath "$3") work=$4 seconds=$5
 shift 5
 here="$source/tests/fuzz"
 mkdir -p "$work/corpus/$target"
+work=$(realpath "$work")
 seeds=("$here/seeds/$target" "$here/regressions/$target")
 case $target in
   netlist) seeds+=("$source/models/basics" "$source/models/quarter_car" "$source/models/dampers"
