@@ -45,8 +45,8 @@ class Cylinder final : public ComponentBase<Cylinder> {
     dead_compression_ = b.real("dead_volume_compression", "m^3", 50e-6, Bounds::positive(),
                                "compression chamber volume at full compression");
     const double z0 = b.real("z0", "m", 0.0, Bounds::any(), "initial extension from mid-stroke");
-    b.require(std::fabs(z0) < 0.5 * stroke_, "z0",
-              "must lie within the stroke (|z0| < stroke / 2)");
+    b.require(std::fabs(z0) <= 0.5 * stroke_, "z0",
+              "must lie within the stroke (|z0| <= stroke / 2)");
     const double p0 = b.real("p0", "Pa", kAtmosphericPressure, Bounds::positive(),
                              "initial pressure of both chambers (absolute)");
     viscous_friction_ = b.real("viscous_friction", "N*s/m", 0.0, Bounds::non_negative(),
