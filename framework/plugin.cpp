@@ -22,7 +22,7 @@ std::vector<std::string> load_plugin(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, error)) {
     throw PluginError(fmt::format("plugin '{}': no such file", path));
   }
-  const std::string canonical = std::filesystem::canonical(path).string();
+  const std::string canonical = std::filesystem::canonical(path, error).string();
   if (auto found = loaded_plugins().find(canonical); found != loaded_plugins().end()) {
     return found->second;
   }

@@ -313,7 +313,8 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     if (!names.insert(variant.name).second) {
       fail(path, entry["name"], fmt::format("duplicate variant name '{}'", variant.name));
     }
-    if (!std::filesystem::exists(study.model_path(variant))) {
+    std::error_code missing;  // a name too long for the file system is an error, not a throw
+    if (!std::filesystem::is_regular_file(study.model_path(variant), missing)) {
       fail(path, entry["model"],
            fmt::format("model file '{}' does not exist", study.model_path(variant)));
     }
