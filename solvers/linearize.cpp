@@ -230,4 +230,37 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
   return model;
 }
 
+std::optional<std::string> singular_unknowns(System& system, double t, const std::vector<double>& y,
+                                             const std::vector<double>& yp) {
+  const int n = system.size();
+  if (n == 0 || n > 3000) return std::nullopt;
+  Eigen::MatrixXd matrix = dense_jacobian(system, t, y, yp, 1e3);
+  if (!matrix.allFinite()) return std::nullopt;
+  // Equilibrated, as in linear_state_space: small compliances are not zero pivots.
+  for (int i = 0; i < n; ++i) {
+    const double largest = matrix.row(i).cwiseAbs().maxCoeff();
+    if (largest > 0.0) matrix.row(i) /= largest;
+  }
+  for (int j = 0; j < n; ++j) {
+    const double largest = matrix.col(j).cwiseAbs().maxCoeff();
+    if (largest > 0.0) matrix.col(j) /= largest;
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(matrix);
+  if (lu.rank() == n) return std::nullopt;
+  const Eigen::VectorXd free = lu.kernel().col(0);
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::fabs(free(a)) > std::fabs(free(b)); });
+  std::vector<std::string> names;
+  for (int k : order) {
+    if (names.size() == 5 || std::fabs(free(k)) < 1e-6 * std::fabs(free(order[0]))) break;
+    const std::string owner = system.variable_owner(k);
+    names.push_back(system.variable_name(k) +
+                    (owner.empty() ? "" : " (component '" + owner + "')"));
+  }
+  return fmt::format("the Jacobian is singular (rank {} of {}); nothing fixes: {}", lu.rank(), n,
+                     fmt::join(names, "; "));
+}
+
 }  // namespace hpsim

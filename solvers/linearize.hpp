@@ -7,6 +7,7 @@
 #pragma once
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,5 +44,12 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
                                    const std::vector<double>& yp,
                                    const std::vector<int>& input_nets,
                                    const std::vector<Output>& outputs);
+
+// When the solver's iteration matrix dF/dy + cj dF/dy' is singular at (t, y, y'), for
+// the step sizes a run uses (cj = 1e3 1/s), the unknowns nothing fixes: a description
+// naming them ("the Jacobian has rank 2 of 3; nothing fixes: pressure at o1.a, ..."), or
+// std::nullopt when it is regular (or the system too large to check densely).
+std::optional<std::string> singular_unknowns(System& system, double t, const std::vector<double>& y,
+                                             const std::vector<double>& yp);
 
 }  // namespace hpsim

@@ -19,6 +19,7 @@
 #include <numeric>
 #include <vector>
 
+#include "solvers/linearize.hpp"
 #include "solvers/static_equilibrium.hpp"
 
 namespace hpsim {
@@ -44,27 +45,30 @@ struct CallbackData {
   std::string last_ida_message;
 };
 
+// Throws when the run is over its wall-time limit or has been interrupted.
+void check_limits(const CallbackData& data, double t) {
+  if (const int signal_number = pending_signal.load(std::memory_order_relaxed)) {
+    throw InterruptedError(
+        fmt::format("interrupted by signal {} at t = {:.9g} s", signal_number, t));
+  }
+  if (data.max_wall <= 0.0) return;
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - data.wall_start).count();
+  if (elapsed > data.max_wall) {
+    throw SimulationError(fmt::format(
+        "simulation stopped at t = {:.9g} s: wall-time limit of {:g} s reached\nhint: the step "
+        "may have collapsed (see `hpsim run` statistics of a shorter run), or raise the limit "
+        "(--max-wall, or the study's max_wall setting)",
+        t, data.max_wall));
+  }
+}
+
 int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
   auto* data = static_cast<CallbackData*>(user);
   try {
     // Checked here, not only between outputs, so that a run stuck in tiny steps inside one
-    // output interval still stops; the clock is read every 64 residuals.
-    if (const int signal_number = pending_signal.load(std::memory_order_relaxed)) {
-      throw InterruptedError(fmt::format("interrupted by signal {} at t = {:.9g} s", signal_number,
-                                         static_cast<double>(t)));
-    }
-    if (data->max_wall > 0.0 && ++data->residuals % 64 == 0) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - data->wall_start)
-              .count();
-      if (elapsed > data->max_wall) {
-        throw SimulationError(fmt::format(
-            "simulation stopped at t = {:.9g} s: wall-time limit of {:g} s reached\nhint: the "
-            "step may have collapsed (see `hpsim run` statistics of a shorter run), or raise "
-            "the limit (--max-wall, or the study's max_wall setting)",
-            static_cast<double>(t), data->max_wall));
-      }
-    }
+    // output interval still stops; every 64 residuals, to keep the clock off the hot path.
+    if (++data->residuals % 64 == 0) check_limits(*data, t);
     const bool finite = data->system->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                                                N_VGetArrayPointer(r));
     return finite ? 0 : 1;  // 1: recoverable, IDA retries with a smaller step
@@ -282,6 +286,8 @@ class Integrator {
       check(IDASetStopTime(ida_, t_stop), "IDASetStopTime");
       const double t_out = std::min(t_output, t_stop);
       sunrealtype t_reached = t;
+      // Also between outputs: interpolated outputs call no residual.
+      check_limits(data_, t);
       const int flag = IDASolve(ida_, t_out, &t_reached, y_, yp_, IDA_NORMAL);
       if (flag < 0) fail(flag, "integration");
       t = t_reached;
@@ -435,7 +441,18 @@ class Integrator {
                           bad->time, bad->component, bad->row);
     }
     text += largest_errors();
-    text += "\nhint: " + hint_for(flag);
+    const std::vector<double> y(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + system_.size());
+    const std::vector<double> yp(N_VGetArrayPointer(yp_), N_VGetArrayPointer(yp_) + system_.size());
+    if (const auto singular = singular_unknowns(system_, t_now, y, yp)) {
+      text += "\n  " + *singular;
+      text +=
+          "\nhint: a net or circuit that has no storage and nothing imposing its value (a "
+          "pressure no volume, tank or source holds; a velocity no mass or ground holds), or "
+          "two components fixing the same unknown: add the missing element or remove the extra "
+          "one";
+    } else {
+      text += "\nhint: " + hint_for(flag);
+    }
     throw SimulationError(text);
   }
 

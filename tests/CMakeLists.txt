@@ -25,11 +25,15 @@ add_dependencies(hpsim_tests hpsim_cli)
 gtest_discover_tests(hpsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # The out-of-tree example built and run against an installed hpsim (a temporary prefix).
-add_test(NAME ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_custom_component.sh
-                 ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/examples/custom_component)
-set_tests_properties(ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
-                     PROPERTIES TIMEOUT 600)
+# Not in a sanitized build: the example is built without the sanitizers' runtime, which a
+# sanitized libhpsim needs loaded first; the regular build runs it.
+if(NOT HPSIM_SANITIZE)
+  add_test(NAME ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_custom_component.sh
+                   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/examples/custom_component)
+  set_tests_properties(ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
+                       PROPERTIES TIMEOUT 600)
+endif()
 
 # Batch studies end to end: summaries, determinism across -j, MPI and shards, failures,
 # plots (the bash script prints "N passed, M failed").
@@ -37,5 +41,10 @@ add_test(NAME Batch.StudiesSummariesMpiShardsAndPlots
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch/test_batch.sh $<TARGET_FILE:hpsim_cli>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(Batch.StudiesSummariesMpiShardsAndPlots PROPERTIES TIMEOUT 600)
+if(HPSIM_SANITIZE)
+  # Open MPI's own allocations outlive MPI_Finalize; they are not hpsim's leaks.
+  set_tests_properties(Batch.StudiesSummariesMpiShardsAndPlots PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
 add_test(NAME Plot.EveryKindAndItsErrors
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_hpsim_plot.sh ${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py)

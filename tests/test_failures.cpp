@@ -102,3 +102,40 @@ simulation: {t_end: 1 s, output_interval: 0.5 s, max_steps: 5}
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+TEST(SimulationFailure, AFloatingCircuitIsReportedAsSingularWithItsUnknowns) {
+  // Two orifices in series and nothing else: no volume holds a pressure and nothing
+  // imposes one, so the pressures' level is free.
+  const std::string message = failure_message(R"(
+components:
+  o1: {type: hydraulic.orifice, diameter: 1 mm}
+  o2: {type: hydraulic.orifice, diameter: 1 mm}
+connections:
+  - [o1.b, o2.a]
+simulation: {t_end: 1 s}
+)");
+  EXPECT_NE(message.find("the Jacobian is singular (rank 2 of 3)"), std::string::npos) << message;
+  EXPECT_NE(message.find("nothing fixes: pressure at o1.b, o2.a"), std::string::npos) << message;
+  EXPECT_NE(message.find("no storage and nothing imposing its value"), std::string::npos)
+      << message;
+}
+
+TEST(SimulationFailure, AWallTimeLimitStopsARunThatWouldTakeLonger) {
+  const std::string message = failure_message(R"(
+components:
+  supply:  {type: hydraulic.pressure_source, pressure: 100 bar}
+  orifice: {type: hydraulic.turbulent_orifice, diameter: 1 mm}
+  chamber: {type: hydraulic.volume, volume: 1 L, p0: 1 bar}
+connections:
+  - [supply.a, orifice.a]
+  - [orifice.b, chamber.a]
+simulation: {t_end: 1000 s, output_interval: 1 us, rtol: 1e-12, max_wall: 0.1 s}
+)");
+  EXPECT_NE(message.find("wall-time limit of 0.1 s reached"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace hpsim
