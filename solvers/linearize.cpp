@@ -224,8 +224,9 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
         }
       }
     }
-    model.C.row(static_cast<Eigen::Index>(o)) = gain.head(nx);
-    model.D.row(static_cast<Eigen::Index>(o)) = gain.tail(nu);
+    // A block of an empty matrix is undefined in Eigen: no states or no inputs, no row.
+    if (nx > 0) model.C.row(static_cast<Eigen::Index>(o)) = gain.head(nx);
+    if (nu > 0) model.D.row(static_cast<Eigen::Index>(o)) = gain.tail(nu);
   }
   return model;
 }

@@ -1,6 +1,7 @@
 // The core against closed forms: free vibration, orifice filling, fluid conservation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -57,7 +58,9 @@ TEST(MassSpringDamper, FreeVibrationMatchesClosedForm) {
   EXPECT_NEAR(std::numbers::pi / half_period, wd, 1e-5 * wd);
   // Quadratic interpolation: linear would be off by dt^2 x''/8 at the flat extrema.
   auto x_at = [&](double t) {
-    const std::size_t i = static_cast<std::size_t>(std::lround(t / 1e-3));
+    // The three samples around t, kept inside the record (an extremum can be the first row).
+    const std::size_t i =
+        std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(t / 1e-3)), 1, x.size() - 2);
     const double s = (t - run.recorder.times[i]) / 1e-3;
     return x[i] + 0.5 * s * (x[i + 1] - x[i - 1]) +
            0.5 * s * s * (x[i + 1] - 2.0 * x[i] + x[i - 1]);
