@@ -25,6 +25,10 @@ check "batch -j 1 runs the study" "$hpsim" batch "$study" -j 1 -o "$work/j1"
 check "batch -j 2 runs the study" "$hpsim" batch "$study" -j 2 -o "$work/j2"
 check "summary.csv is the same with -j 1 and -j 2" cmp "$work/j1/summary.csv" "$work/j2/summary.csv"
 check "summary.md is the same with -j 1 and -j 2" cmp "$work/j1/summary.md" "$work/j2/summary.md"
+for case_dir in "$work"/j1/cases/*/; do
+  name=$(basename "$case_dir")
+  check "case $name: result.csv bit-identical with -j 1 and -j 2" cmp "$case_dir/result.csv" "$work/j2/cases/$name/result.csv"
+done
 check "each case has its CSV and metrics" test -s "$work/j1/cases/proposed/result.csv" -a -s "$work/j1/cases/proposed/metrics.csv"
 check "the summary has the improvement columns" grep -q "improvement_proposed_vs_hydro_pneumatic_pct" "$work/j1/summary.csv"
 # The summary's RMS equals `hpsim run --metrics` for the same model.
