@@ -26,30 +26,57 @@ Eigen::MatrixXd dense_jacobian(System& system, double t, const std::vector<doubl
   }
   return matrix;
 }
+
+// Row and column scalings that bring the largest entry of every row, then of every
+// column, of [first second] to 1: they leave eigenvalues and ranks as they are but let a
+// pressure node's compliance (1e-13 m^3/Pa) beside a mass (1e4 kg) read as nonzero.
+// Scales both matrices in place; `second` may be empty.
+struct Equilibration {
+  Eigen::VectorXd rows, columns;
+};
+Equilibration equilibrate(Eigen::MatrixXd& first, Eigen::MatrixXd& second) {
+  const bool pencil = second.size() > 0;
+  auto largest = [](const auto& a, const auto& b, bool both) {
+    const double value = a.cwiseAbs().maxCoeff();
+    return both ? std::max(value, b.cwiseAbs().maxCoeff()) : value;
+  };
+  Equilibration scale{Eigen::VectorXd::Ones(first.rows()), Eigen::VectorXd::Ones(first.cols())};
+  for (Eigen::Index i = 0; i < first.rows(); ++i) {
+    const double size = largest(first.row(i), pencil ? second.row(i) : first.row(i), pencil);
+    if (size > 0.0) scale.rows(i) = 1.0 / size;
+  }
+  first = scale.rows.asDiagonal() * first;
+  if (pencil) second = scale.rows.asDiagonal() * second;
+  for (Eigen::Index j = 0; j < first.cols(); ++j) {
+    const double size = largest(first.col(j), pencil ? second.col(j) : first.col(j), pencil);
+    if (size > 0.0) scale.columns(j) = 1.0 / size;
+  }
+  first = first * scale.columns.asDiagonal();
+  if (pencil) second = second * scale.columns.asDiagonal();
+  return scale;
+}
+
+// The indices of the largest entries of `vector` (at most `most`, and only those within
+// 1e-6 of the largest), largest first: the unknowns a null vector moves.
+std::vector<int> dominant_entries(const Eigen::VectorXd& vector, std::size_t most) {
+  std::vector<int> order(static_cast<std::size_t>(vector.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::fabs(vector(a)) > std::fabs(vector(b)); });
+  std::vector<int> kept;
+  for (int k : order) {
+    if (kept.size() == most || std::fabs(vector(k)) < 1e-6 * std::fabs(vector(order[0]))) break;
+    kept.push_back(k);
+  }
+  return kept;
+}
 }  // namespace
 
 std::vector<Mode> linear_modes(System& system, double t, const std::vector<double>& y,
                                const std::vector<double>& yp) {
   Eigen::MatrixXd stiffness = dense_jacobian(system, t, y, yp, 0.0);
   Eigen::MatrixXd inertia = dense_jacobian(system, t, y, yp, 1.0) - stiffness;
-  // Equilibrating rows and columns of the pencil leaves its eigenvalues as they are but
-  // lets QZ resolve a compliance of 1e-13 next to a mass of 1e4.
-  const int n = system.size();
-  Eigen::VectorXd row_scale(n), column_scale(n);
-  for (int i = 0; i < n; ++i) {
-    const double largest =
-        std::max(stiffness.row(i).cwiseAbs().maxCoeff(), inertia.row(i).cwiseAbs().maxCoeff());
-    row_scale(i) = largest > 0.0 ? 1.0 / largest : 1.0;
-  }
-  stiffness = row_scale.asDiagonal() * stiffness;
-  inertia = row_scale.asDiagonal() * inertia;
-  for (int j = 0; j < n; ++j) {
-    const double largest =
-        std::max(stiffness.col(j).cwiseAbs().maxCoeff(), inertia.col(j).cwiseAbs().maxCoeff());
-    column_scale(j) = largest > 0.0 ? 1.0 / largest : 1.0;
-  }
-  stiffness = stiffness * column_scale.asDiagonal();
-  inertia = inertia * column_scale.asDiagonal();
+  const Equilibration scale = equilibrate(stiffness, inertia);
   Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> solver(-stiffness, inertia, true);
   std::vector<Mode> modes;
   const auto& alphas = solver.alphas();
@@ -68,7 +95,7 @@ std::vector<Mode> linear_modes(System& system, double t, const std::vector<doubl
     double largest = 0.0;
     for (int k = 0; k < system.size(); ++k) {
       if (system.differential()[k] < 0.5) continue;  // states only: forces follow them
-      const double weight = std::abs(vectors(k, i)) * column_scale(k) / system.nominal()[k];
+      const double weight = std::abs(vectors(k, i)) * scale.columns(k) / system.nominal()[k];
       weights.emplace_back(weight, k);
       largest = std::max(largest, weight);
     }
@@ -150,30 +177,12 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
     for (Eigen::Index j = nx; j < r; ++j) lhs(i, j) = stiffness(rows[i], algebraic[j - nx]);
     for (Eigen::Index j = 0; j < nu; ++j) rhs(i, nx + j) = -stiffness(rows[i], input_nets[j]);
   }
-  // Equilibrated first: a pressure node's compliance (1e-13 m^3/Pa) next to a mass
-  // (1e4 kg) must not read as a zero pivot.
-  Eigen::VectorXd row_scale(r), column_scale(r);
-  for (Eigen::Index i = 0; i < r; ++i) {
-    const double largest = lhs.row(i).cwiseAbs().maxCoeff();
-    row_scale(i) = largest > 0.0 ? 1.0 / largest : 1.0;
-  }
-  lhs = row_scale.asDiagonal() * lhs;
-  for (Eigen::Index j = 0; j < r; ++j) {
-    const double largest = lhs.col(j).cwiseAbs().maxCoeff();
-    column_scale(j) = largest > 0.0 ? 1.0 / largest : 1.0;
-  }
-  lhs = lhs * column_scale.asDiagonal();
+  Eigen::MatrixXd none;
+  const Equilibration scale = equilibrate(lhs, none);
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(lhs);
   if (lu.rank() < r) {
-    // The unknowns a null vector moves most are the ones left undetermined.
-    const Eigen::VectorXd free = lu.kernel().col(0);
-    std::vector<int> order(static_cast<std::size_t>(r));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return std::fabs(free(a)) > std::fabs(free(b)); });
     std::vector<std::string> names;
-    for (int j : order) {
-      if (names.size() == 4 || std::fabs(free(j)) < 1e-6 * std::fabs(free(order[0]))) break;
+    for (int j : dominant_entries(lu.kernel().col(0), 4)) {
       names.push_back(j < nx ? "rate of " + system.variable_name(states[j])
                              : system.variable_name(algebraic[j - nx]));
     }
@@ -185,7 +194,7 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
   }
   // Each unknown y_k and rate y'_k as a linear function of [x; u].
   const Eigen::MatrixXd solution =
-      column_scale.asDiagonal() * lu.solve(row_scale.asDiagonal() * rhs);
+      scale.columns.asDiagonal() * lu.solve(scale.rows.asDiagonal() * rhs);
   Eigen::MatrixXd value_map = Eigen::MatrixXd::Zero(n, nx + nu);
   Eigen::MatrixXd rate_map = Eigen::MatrixXd::Zero(n, nx + nu);
   for (Eigen::Index j = 0; j < nx; ++j) {
@@ -237,25 +246,12 @@ std::optional<std::string> singular_unknowns(System& system, double t, const std
   if (n == 0 || n > 3000) return std::nullopt;
   Eigen::MatrixXd matrix = dense_jacobian(system, t, y, yp, 1e3);
   if (!matrix.allFinite()) return std::nullopt;
-  // Equilibrated, as in linear_state_space: small compliances are not zero pivots.
-  for (int i = 0; i < n; ++i) {
-    const double largest = matrix.row(i).cwiseAbs().maxCoeff();
-    if (largest > 0.0) matrix.row(i) /= largest;
-  }
-  for (int j = 0; j < n; ++j) {
-    const double largest = matrix.col(j).cwiseAbs().maxCoeff();
-    if (largest > 0.0) matrix.col(j) /= largest;
-  }
+  Eigen::MatrixXd none;
+  equilibrate(matrix, none);
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(matrix);
   if (lu.rank() == n) return std::nullopt;
-  const Eigen::VectorXd free = lu.kernel().col(0);
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return std::fabs(free(a)) > std::fabs(free(b)); });
   std::vector<std::string> names;
-  for (int k : order) {
-    if (names.size() == 5 || std::fabs(free(k)) < 1e-6 * std::fabs(free(order[0]))) break;
+  for (int k : dominant_entries(lu.kernel().col(0), 5)) {
     const std::string owner = system.variable_owner(k);
     names.push_back(system.variable_name(k) +
                     (owner.empty() ? "" : " (component '" + owner + "')"));
