@@ -373,6 +373,8 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     study.metrics.push_back(metric);
   }
   if (const YAML::Node settings = root["settings"]) {
+    if (!settings.IsMap())
+      fail(path, settings, "'settings:' must be a map, e.g. {t_end: 20 s, metrics_from: 1 s}");
     for (auto it = settings.begin(); it != settings.end(); ++it) {
       const std::string key = it->first.Scalar();
       try {
