@@ -73,10 +73,10 @@ check "--resume gives the same summary" cmp "$work/j1/summary.csv" "$work/before
 check "--resume runs the failed cases again" grep -q "bad_parameter" "$work/failing_resume.log"
 
 # SIGTERM stops a batch: no summary, no half-written case files; --resume finishes it.
-slow="$source_dir/models/studies/table1_quarter_car_seeds.yaml"
+slow="$source_dir/tests/batch/slow_study.yaml"
 "$hpsim" batch "$slow" -j 2 -o "$work/stopped" > "$work/stopped.log" 2>&1 &
 pid=$!
-sleep 2
+sleep 1
 kill -TERM "$pid"
 wait "$pid"
 status=$?
