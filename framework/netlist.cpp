@@ -17,6 +17,7 @@
 #include "framework/expression.hpp"
 #include "framework/plugin.hpp"
 #include "framework/units.hpp"
+#include "framework/yaml_text.hpp"
 
 namespace hpsim {
 
@@ -662,13 +663,7 @@ void Loader::include_parameters(const YAML::Node& node) {
     if (!in) fail(entry, fmt::format("cannot open the parameter file '{}'", path.string()));
     std::ostringstream text;
     text << in.rdbuf();
-    YAML::Node included;
-    try {
-      included = YAML::Load(text.str());
-    } catch (const YAML::Exception& error) {
-      throw ModelError(SourceLocation{path.string(), error.mark.line + 1, error.mark.column + 1},
-                       "malformed YAML: " + error.msg);
-    }
+    const YAML::Node included = parse_yaml(text.str(), path.string());
     if (!included.IsMap()) {
       throw ModelError(SourceLocation{path.string(), 1, 1},
                        "a parameter file must be a map of name: value");
@@ -872,14 +867,9 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   if (!in) fail(file_node, fmt::format("cannot open the subsystem file '{}'", child_file));
   std::ostringstream text;
   text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& error) {
-    throw ModelError(SourceLocation{child_file, error.mark.line + 1, error.mark.column + 1},
-                     fmt::format("malformed YAML: {}\n  in subsystem '{}{}' instantiated at {}",
-                                 error.msg, prefix_, name, where(key).to_string()));
-  }
+  const YAML::Node root = parse_yaml(text.str(), child_file,
+                                     fmt::format("\n  in subsystem '{}{}' instantiated at {}",
+                                                 prefix_, name, where(key).to_string()));
   // The instance's parameters are evaluated here, in the instantiating file.
   std::vector<InstanceValue> values;
   auto instance_value = [&](const std::string& parameter, const ValueSource& source) {
@@ -1368,13 +1358,7 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
 
 Model load_model_from_string(const std::string& text, const std::string& path,
                              const LoadOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
-                     "malformed YAML: " + error.msg);
-  }
+  const YAML::Node root = parse_yaml(text, path);
   Model model;
   LoadContext context{options, model, {}, {}, {path}};
   Loader loader(path, text, context, "");

@@ -16,6 +16,7 @@
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
+#include "framework/yaml_text.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim {
@@ -274,14 +275,7 @@ Study load_study(const std::string& path) {
 }
 
 Study load_study_from_string(const std::string& text, const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
-                     "malformed YAML: " + error.msg);
-  }
-  return study_from_yaml(root, path);
+  return study_from_yaml(parse_yaml(text, path), path);
 }
 
 namespace {
