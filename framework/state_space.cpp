@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "framework/model.hpp"
+#include "framework/yaml_text.hpp"
 
 namespace hpsim {
 
@@ -169,14 +170,7 @@ std::vector<std::string> read_names(const YAML::Node& root, const char* key) {
 }  // namespace
 
 StateSpaceModel read_state_space(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(SourceLocation{path, 0, 0}, "cannot open the state-space model file");
-  } catch (const YAML::ParserException& error) {
-    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1}, error.msg);
-  }
+  const YAML::Node root = parse_yaml_file(path, "state-space model");
   if (!root.IsMap())
     throw ModelError(located(path, root), "a state-space model must be a YAML map");
   StateSpaceModel model;

@@ -262,16 +262,7 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path);
 }  // namespace
 
 Study load_study(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(SourceLocation{path, 0, 0}, "cannot open the study file");
-  } catch (const YAML::Exception& error) {
-    throw ModelError(SourceLocation{path, error.mark.line + 1, error.mark.column + 1},
-                     "malformed YAML: " + error.msg);
-  }
-  return study_from_yaml(root, path);
+  return study_from_yaml(parse_yaml_file(path, "study"), path);
 }
 
 Study load_study_from_string(const std::string& text, const std::string& path) {

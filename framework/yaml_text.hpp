@@ -12,4 +12,8 @@ namespace hpsim {
 YAML::Node parse_yaml(const std::string& text, const std::string& path,
                       const std::string& context = "");
 
+// The same from the file at `path`; a file that cannot be read is "cannot open the <what>
+// file" located at the path.
+YAML::Node parse_yaml_file(const std::string& path, const std::string& what);
+
 }  // namespace hpsim

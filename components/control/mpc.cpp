@@ -97,7 +97,7 @@ class Mpc final : public ComponentBase<Mpc> {
     hessian_ = 2.0 * (output_weight_ * theta.transpose() * theta +
                       move_weight_ * Eigen::MatrixXd::Identity(moves, moves));
     // u(k+j) = u(k-1) + sum_{l <= j} du_l: lower-triangular ones.
-    cumulative_ = Eigen::MatrixXd::Zero(moves, moves).triangularView<Eigen::Lower>();
+    cumulative_ = Eigen::MatrixXd::Zero(moves, moves);
     cumulative_.triangularView<Eigen::Lower>().setOnes();
   }
 

@@ -12,9 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const hpsim::Study study = hpsim::load_study_from_string(
         text, std::string(HPSIM_SOURCE_DIR) + "/models/studies/fuzz.yaml");
-    if (study.cases().size() < 100000) {
-      for (const hpsim::StudyCase& study_case : study.cases()) (void)study_case;
-    }
+    (void)study.cases();  // expanding variants x sweep x repeats must not fail either
   } catch (const hpsim::ModelError&) {
   } catch (const hpsim::UnitError&) {
   }
