@@ -10,10 +10,8 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <numeric>
@@ -31,8 +29,6 @@ constexpr int kDenseThreshold = 12;
 // Zero crossings at one instant beyond this count are chattering, not physics.
 constexpr int kMaxEventsAtOneInstant = 100;
 
-std::atomic<int> pending_signal{0};
-
 struct CallbackData {
   System* system = nullptr;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
@@ -47,10 +43,7 @@ struct CallbackData {
 
 // Throws when the run is over its wall-time limit or has been interrupted.
 void check_limits(const CallbackData& data, double t) {
-  if (const int signal_number = pending_signal.load(std::memory_order_relaxed)) {
-    throw InterruptedError(
-        fmt::format("interrupted by signal {} at t = {:.9g} s", signal_number, t));
-  }
+  throw_if_interrupted(fmt::format("at t = {:.9g} s", t));
   if (data.max_wall <= 0.0) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - data.wall_start).count();
@@ -501,12 +494,6 @@ class Integrator {
 };
 
 }  // namespace
-
-void request_interruption(int signal_number) {
-  pending_signal.store(signal_number == 0 ? SIGINT : signal_number, std::memory_order_relaxed);
-}
-
-int interruption_signal() { return pending_signal.load(std::memory_order_relaxed); }
 
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink) {
   Integrator integrator(system, settings);

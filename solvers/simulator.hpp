@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/interruption.hpp"
 #include "framework/model.hpp"
 #include "framework/system.hpp"
 
@@ -45,18 +46,6 @@ class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// A run stopped from outside: SIGINT or SIGTERM (see request_interruption).
-class InterruptedError : public SimulationError {
- public:
-  using SimulationError::SimulationError;
-};
-
-// Asks every running simulation to stop at its next residual evaluation with an
-// InterruptedError; async-signal-safe (a signal handler may call it).
-void request_interruption(int signal_number);
-// The signal that request_interruption() was called with, 0 if none.
-int interruption_signal();
 
 // Integrates `system` over model.settings, recording outputs into `sink`. Throws
 // SimulationError when it fails or exceeds settings.max_wall, InterruptedError when
