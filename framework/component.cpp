@@ -286,6 +286,11 @@ ModeId Builder::mode(const std::string& name, double initial, const std::string&
   return ModeId{static_cast<int>(declaration_.modes.size()) - 1};
 }
 
+ModeId Builder::incident_counter(const std::string& name, const std::string& description) {
+  declaration_.modes.push_back(ModeSpec{name, 0.0, description, true});
+  return ModeId{static_cast<int>(declaration_.modes.size()) - 1};
+}
+
 ZeroCrossingId Builder::zero_crossing(const std::string& name) {
   declaration_.zero_crossings.push_back(name);
   return ZeroCrossingId{static_cast<int>(declaration_.zero_crossings.size()) - 1};

@@ -145,6 +145,9 @@ struct ModeSpec {
   std::string name;
   double initial = 0.0;
   std::string description;
+  // A count of incidents (failed solves, clipped commands) that the run summary reports
+  // when it is non-zero: see Builder::incident_counter.
+  bool incident_counter = false;
 };
 
 struct SamplePeriod {
@@ -226,6 +229,11 @@ class Builder {
   ObservableId observable(const std::string& name, const std::string& unit,
                           const std::string& description);
   ModeId mode(const std::string& name, double initial, const std::string& description);
+  // A mode that counts incidents the component handled but the user should know of (an
+  // infeasible QP whose last command was held): starts at 0, raised with
+  // Modes::increment in the event and sample handlers, and reported by the run summary
+  // (component, name, count, description) when non-zero at the end.
+  ModeId incident_counter(const std::string& name, const std::string& description);
   ZeroCrossingId zero_crossing(const std::string& name);
   void sample_period(double period, double offset = 0.0);
   // The usual way to be sampled: parameters `period` (required) and `offset` (0), then
@@ -346,6 +354,7 @@ class Modes {
   explicit Modes(std::span<double> values) : values_(values) {}
   double operator[](ModeId id) const { return values_[id.index]; }
   void set(ModeId id, double value) { values_[id.index] = value; }
+  void increment(ModeId id) { values_[id.index] += 1.0; }
 
  private:
   std::span<double> values_;
