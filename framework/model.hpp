@@ -62,6 +62,12 @@ struct Net {
   SourceLocation location;
 };
 
+// What a run does when a variable leaves its component's physical range.
+enum class ViolationPolicy {
+  kWarn,   // report each variable once when it first leaves, go on, summarize at the end
+  kError,  // stop with that message (no output kept)
+};
+
 struct SimulationSettings {
   double t_start = 0.0;
   double t_end = 1.0;
@@ -77,6 +83,8 @@ struct SimulationSettings {
   bool start_settled = false;          // start: settle -> damped pseudo-transient first
   double settle_time = 1000.0;         // s of pseudo-time at most (steps grow as it settles)
   double settle_damping = 1e5;         // N s/m (N m s/rad) added to every mechanical velocity
+  ViolationPolicy on_violation = ViolationPolicy::kWarn;  // physical-range violations
+  double max_rows = 1e8;  // output rows a run may write; more is refused before it starts
 };
 
 struct Model {

@@ -16,6 +16,7 @@ struct LoadOptions {
   std::vector<std::pair<std::string, std::string>> overrides;
   std::optional<double> t_end;     // overrides simulation.t_end
   std::optional<double> max_wall;  // overrides simulation.max_wall [s]
+  bool strict = false;             // --strict: on_violation is error whatever the netlist says
 };
 
 // Throws ModelError naming file:line:column for every error in the netlist.
