@@ -65,6 +65,31 @@ int Declaration::find_parameter(std::string_view name) const {
   return find_by_name(parameters, name);
 }
 
+std::string Declaration::range_subject(const RangeSpec& range) const {
+  switch (range.target) {
+    case RangeSpec::Target::kPort:
+      return fmt::format("{} at port {}", domain_info(ports[range.index].domain).across_name,
+                         ports[range.index].name);
+    case RangeSpec::Target::kVariable:
+      return variables[range.index].name;
+    case RangeSpec::Target::kObservable:
+      break;
+  }
+  return observables[range.index].name;
+}
+
+std::string Declaration::range_unit(const RangeSpec& range) const {
+  switch (range.target) {
+    case RangeSpec::Target::kPort:
+      return std::string(domain_info(ports[range.index].domain).across_unit);
+    case RangeSpec::Target::kVariable:
+      return variables[range.index].unit;
+    case RangeSpec::Target::kObservable:
+      break;
+  }
+  return observables[range.index].unit;
+}
+
 ParameterValue Builder::read_or_default(ParameterSpec spec,
                                         const std::optional<ParameterValue>& fallback) {
   if (declaration_.find_parameter(spec.name) >= 0) {
@@ -284,6 +309,24 @@ ObservableId Builder::observable(const std::string& name, const std::string& uni
 ModeId Builder::mode(const std::string& name, double initial, const std::string& description) {
   declaration_.modes.push_back(ModeSpec{name, initial, description});
   return ModeId{static_cast<int>(declaration_.modes.size()) - 1};
+}
+
+void Builder::range(PortId port, Bounds bounds, double tolerance, const std::string& description,
+                    const std::string& bounds_text) {
+  declaration_.ranges.push_back(
+      RangeSpec{RangeSpec::Target::kPort, port.index, bounds, tolerance, description, bounds_text});
+}
+
+void Builder::range(VarId var, Bounds bounds, double tolerance, const std::string& description,
+                    const std::string& bounds_text) {
+  declaration_.ranges.push_back(RangeSpec{RangeSpec::Target::kVariable, var.index, bounds,
+                                          tolerance, description, bounds_text});
+}
+
+void Builder::range(ObservableId observable, Bounds bounds, double tolerance,
+                    const std::string& description, const std::string& bounds_text) {
+  declaration_.ranges.push_back(RangeSpec{RangeSpec::Target::kObservable, observable.index, bounds,
+                                          tolerance, description, bounds_text});
 }
 
 ModeId Builder::incident_counter(const std::string& name, const std::string& description) {

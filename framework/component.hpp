@@ -119,7 +119,7 @@ struct PortSpec {
   std::string description;
   bool derivative_used = false;  // the component reads d(across)/dt: the net is differential
   bool imposes_across = false;   // a source, ground or prescribed motion fixes the across value
-  bool optional = false;         // a signal input that may stay unconnected
+  bool optional = false;         // may stay unconnected without a warning
   std::optional<double> start;   // start value (or guess) of the net's across variable
   double nominal = 0.0;          // typical magnitude; 0: the domain's
 };
@@ -150,6 +150,24 @@ struct ModeSpec {
   bool incident_counter = false;
 };
 
+// A physical range that a port's across value, an internal variable or an observable
+// must stay in, like Modelica's assert: an absolute pressure above 0, a tyre load >= 0,
+// a stroke within its end stops. The simulator checks every declared range at every
+// accepted step; simulation.on_violation says whether leaving it warns or stops the run.
+struct RangeSpec {
+  enum class Target { kPort, kVariable, kObservable };
+  Target target = Target::kObservable;
+  int index = -1;  // the port, variable or observable
+  Bounds bounds;
+  // How far past a bound still counts as inside, in the target's SI unit: what root
+  // finding and integration error may leave (a tyre's load at its lift-off event).
+  double tolerance = 0.0;
+  std::string description;  // why the range exists: "absolute pressure must stay positive"
+  // The bounds as `describe` shows them when they depend on parameters ("|z| <= L/2 +
+  // stop_tolerance"); empty: the bounds themselves.
+  std::string bounds_text;
+};
+
 struct SamplePeriod {
   double period = 0.0;  // 0: not sampled
   double offset = 0.0;
@@ -170,6 +188,11 @@ struct Declaration {
   std::vector<std::string> observed_inputs;
   // Pairs of ports that are one node inside the component (a chamber's many ports).
   std::vector<std::pair<int, int>> internal_connections;
+  std::vector<RangeSpec> ranges;
+
+  // What a range is about, for messages and `describe`: "p at port a", "gas_volume".
+  std::string range_subject(const RangeSpec& range) const;
+  std::string range_unit(const RangeSpec& range) const;
 
   int find_port(std::string_view name) const;
   int find_variable(std::string_view name) const;
@@ -215,6 +238,9 @@ class Builder {
   void across_nominal(PortId port, double nominal);
   // Ports `a` and `b` are the same node: their nets are merged.
   void connect_internally(PortId a, PortId b);
+  // An acausal port that is often left unconnected on purpose (an attachment axis that
+  // nothing holds): no "unconnected port" warning for it.
+  void optional_port(PortId port) { declaration_.ports.at(port.index).optional = true; }
 
   VarId differential(const std::string& name, const std::string& unit, double start, double nominal,
                      const std::string& description);
@@ -244,6 +270,15 @@ class Builder {
   // netlist loads. Its value at each sample hit is Equations::observed_input(id) in
   // on_sample(); only sampled components may declare one.
   ObservedInputId observed_input(const std::string& name, const std::string& description);
+  // The physical range of a port's across value, a variable or an observable (see
+  // RangeSpec): checked at every accepted step of a run.
+  // `bounds_text` is how `describe` shows bounds that depend on parameters.
+  void range(PortId port, Bounds bounds, double tolerance, const std::string& description,
+             const std::string& bounds_text = "");
+  void range(VarId var, Bounds bounds, double tolerance, const std::string& description,
+             const std::string& bounds_text = "");
+  void range(ObservableId observable, Bounds bounds, double tolerance,
+             const std::string& description, const std::string& bounds_text = "");
   // Declares that next_time_event() reports discontinuities in time (steps, tables).
   void time_events() { declaration_.time_events = true; }
 
@@ -373,9 +408,14 @@ class Component {
   virtual void evaluate(Equations<DualSmall>& x) const = 0;
   virtual void evaluate(Equations<DualLarge>& x) const = 0;
 
-  // Values of the declared zero-crossing functions; a sign change is an event.
+  // Values of the declared zero-crossing functions. Each is negative while the component's
+  // current modes hold and rises through zero where they must change (a closed valve:
+  // dp - p_crack; the same valve open: p_close - dp). hpsim calls on_zero_crossing where
+  // IDA finds the rise between steps, and at once after any restart (a sample hit, a time
+  // event, another event) that leaves a function positive, until none is: a mode is then
+  // never out of step with the state, even when a jump carried the state across.
   virtual void zero_crossings(const LocalState& /*x*/, std::span<double> /*g*/) const {}
-  // Called when zero crossing `index` changes sign (`direction` +1 rising, -1 falling).
+  // Called when zero crossing `index` has risen through zero (`direction` is +1).
   virtual void on_zero_crossing(int /*index*/, int /*direction*/, const LocalState& /*x*/,
                                 Modes& /*modes*/) const {}
   // Called once at the start, with consistent initial values: sets the modes that

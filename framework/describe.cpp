@@ -57,6 +57,12 @@ std::string port_kind(const PortSpec& port) {
                      port.imposes_across ? ", imposes " + std::string(info.across_name) : "");
 }
 
+// "> 0 Pa", or the formula of bounds that depend on parameters.
+std::string range_bounds(const Declaration& d, const RangeSpec& range) {
+  return range.bounds_text.empty() ? range.bounds.to_string(d.range_unit(range))
+                                   : range.bounds_text;
+}
+
 std::string default_of(const ParameterSpec& spec) {
   if (spec.required) return "required";
   return spec.default_text;
@@ -91,6 +97,11 @@ std::string describe_text(const ComponentType& type) {
   for (const auto& o : d.observables) {
     text += fmt::format("  {:<14} [{}] {}\n", o.name, o.unit, o.description);
   }
+  if (!d.ranges.empty()) text += "\nphysical ranges (checked at every step):\n";
+  for (const auto& range : d.ranges) {
+    text += fmt::format("  {:<22} {} - {}\n", d.range_subject(range), range_bounds(d, range),
+                        range.description);
+  }
   return text;
 }
 
@@ -117,6 +128,13 @@ std::string describe_markdown(const ComponentType& type) {
     }
     for (const auto& o : d.observables) {
       text += fmt::format("| `{}` | {} | {} |\n", o.name, o.unit, o.description);
+    }
+  }
+  if (!d.ranges.empty()) {
+    text += "\n| physical range of | must be | why |\n|---|---|---|\n";
+    for (const auto& range : d.ranges) {
+      text += fmt::format("| {} | {} | {} |\n", d.range_subject(range), range_bounds(d, range),
+                          range.description);
     }
   }
   return text + "\n";

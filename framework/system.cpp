@@ -7,16 +7,216 @@
 #include <functional>
 #include <map>
 
+#include "framework/interruption.hpp"
 #include "framework/local_jacobian.hpp"
 
 namespace hpsim {
 
 System::System(const Model& model) : model_(model) {
   build_nets();
+  throw_if_interrupted("while assembling the system");
   build_slots();
+  throw_if_interrupted("while assembling the system");
   build_pattern();
+  throw_if_interrupted("while assembling the system");
   find_damped_velocities();
   rank_sampled_components();
+  build_range_checks();
+  find_unconnected_ports();
+  std::vector<int> switching, observed;
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    if (!slots_[c].instance->component->declaration().zero_crossings.empty())
+      switching.push_back(static_cast<int>(c));
+  }
+  zero_crossing_signal_drivers_ = signal_drivers_upstream_of(switching);
+  observed = observed_components_;
+  for (int unknown : output_unknown_) {
+    if (unknown >= 0 && unknown < num_nets() && nets_[unknown].driver >= 0)
+      observed.push_back(nets_[unknown].driver);
+  }
+  output_signal_drivers_ = signal_drivers_upstream_of(observed);
+  refreshed_y_.resize(start_y_.size());
+}
+
+std::vector<int> System::signal_drivers_upstream_of(const std::vector<int>& readers) const {
+  auto drives_signal = [&](int c) {
+    const auto& ports = slots_[c].instance->component->declaration().ports;
+    return std::any_of(ports.begin(), ports.end(), [](const PortSpec& port) {
+      return port.direction == PortDirection::kOutput;
+    });
+  };
+  // The driver of what port p of component c reads, or -1.
+  auto input_driver = [&](int c, std::size_t p) {
+    const auto& ports = slots_[c].instance->component->declaration().ports;
+    if (ports[p].direction != PortDirection::kInput) return -1;
+    const int net = slots_[c].port_net[p];
+    return net >= 0 ? nets_[net].driver : -1;
+  };
+  // Depth first and iterative (signal chains can be long): a component is placed once
+  // the drivers of all its inputs are; a cycle is cut where it closes.
+  std::vector<int> order;
+  std::vector<char> seen(slots_.size(), 0);
+  struct Frame {
+    int component;
+    std::size_t next_port;
+  };
+  std::vector<Frame> stack;
+  for (int reader : readers) {
+    if (seen[reader]) continue;
+    seen[reader] = 1;
+    stack.push_back({reader, 0});
+    while (!stack.empty()) {
+      const int c = stack.back().component;
+      const std::size_t count = slots_[c].port_net.size();
+      int upstream = -1;
+      while (upstream < 0 && stack.back().next_port < count) {
+        const int driver = input_driver(c, stack.back().next_port++);
+        if (driver >= 0 && !seen[driver]) upstream = driver;
+      }
+      if (upstream >= 0) {
+        seen[upstream] = 1;
+        stack.push_back({upstream, 0});
+        continue;
+      }
+      if (drives_signal(c)) order.push_back(c);
+      stack.pop_back();
+    }
+  }
+  return order;
+}
+
+const double* System::refresh_signals(const std::vector<int>& drivers, double t, const double* y,
+                                      const double* yp) {
+  if (drivers.empty()) return y;
+  std::copy(y, y + start_y_.size(), refreshed_y_.begin());
+  for (int c : drivers) {
+    const Slot& slot = slots_[c];
+    gather(slot, refreshed_y_.data(), yp);
+    std::fill(local_r_.begin(), local_r_.end(), 0.0);
+    Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
+                                modes_.data() + slot.mode_offset, nullptr);
+    try {
+      slot.instance->component->evaluate(equations);
+    } catch (...) {
+      component_failed(slot, "residual", t);
+    }
+    const auto& ports = slot.instance->component->declaration().ports;
+    for (std::size_t p = 0; p < ports.size(); ++p) {
+      if (ports[p].direction != PortDirection::kOutput) continue;
+      // The driver's equation is y_net - value = 0: its residual is how far y_net is off.
+      const int local = slot.layout.port_var[p];
+      refreshed_y_[slot.global_var[local]] = local_y_[local] - local_r_[slot.layout.port_row[p]];
+    }
+  }
+  return refreshed_y_.data();
+}
+
+void System::build_range_checks() {
+  std::vector<std::pair<int, const RangeSpec*>> across_checked;  // (unknown, range)
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    const Slot& slot = slots_[c];
+    bool observed = false;
+    for (const RangeSpec& range : slot.instance->component->declaration().ranges) {
+      RangeCheck check{static_cast<int>(c), range, -1};
+      if (range.target == RangeSpec::Target::kPort) {
+        check.unknown = slot.port_net[range.index];
+        if (check.unknown < 0) continue;  // an unconnected optional input
+        const bool repeated =
+            std::any_of(across_checked.begin(), across_checked.end(), [&](const auto& other) {
+              return other.first == check.unknown &&
+                     other.second->bounds.lower == range.bounds.lower &&
+                     other.second->bounds.upper == range.bounds.upper;
+            });
+        if (repeated) continue;
+        across_checked.emplace_back(check.unknown, &range);
+      } else if (range.target == RangeSpec::Target::kVariable) {
+        check.unknown = slot.global_var[slot.layout.num_port_vars + range.index];
+      } else {
+        observed = true;
+      }
+      range_checks_.push_back(check);
+    }
+    if (observed) observed_range_components_.push_back(static_cast<int>(c));
+  }
+}
+
+void System::find_unconnected_ports() {
+  std::vector<std::vector<bool>> named(model_.components.size());
+  for (std::size_t c = 0; c < model_.components.size(); ++c) {
+    named[c].assign(model_.components[c].component->declaration().ports.size(), false);
+  }
+  for (const Net& net : model_.nets) {
+    for (const PortRef& ref : net.ports) named[ref.component][ref.port] = true;
+  }
+  for (std::size_t c = 0; c < model_.components.size(); ++c) {
+    const auto& ports = model_.components[c].component->declaration().ports;
+    for (std::size_t p = 0; p < ports.size(); ++p) {
+      if (named[c][p] || ports[p].optional) continue;
+      // A signal output nobody reads, or an imposer's port, changes nothing if left open.
+      if (ports[p].direction == PortDirection::kOutput || ports[p].imposes_across) continue;
+      unconnected_.push_back(UnconnectedPort{static_cast<int>(c), static_cast<int>(p)});
+    }
+  }
+}
+
+bool System::same_modes(int component, const std::vector<double>& modes) const {
+  const Slot& slot = slots_[component];
+  const auto count =
+      static_cast<std::ptrdiff_t>(slot.instance->component->declaration().modes.size());
+  return std::equal(modes_.begin() + slot.mode_offset, modes_.begin() + slot.mode_offset + count,
+                    modes.begin() + slot.mode_offset);
+}
+
+void System::range_values(double t, const double* y, const double* yp, double* values) {
+  for (int c : observed_range_components_) {
+    // Observables of several checks of one component come from one evaluation.
+    evaluate_observables(slots_[c], t, y, yp);
+    for (std::size_t k = 0; k < range_checks_.size(); ++k) {
+      const RangeCheck& check = range_checks_[k];
+      if (check.component == c && check.unknown < 0) values[k] = local_observed_[check.range.index];
+    }
+  }
+  for (std::size_t k = 0; k < range_checks_.size(); ++k) {
+    if (range_checks_[k].unknown >= 0) values[k] = y[range_checks_[k].unknown];
+  }
+}
+
+std::string System::component_label(int component) const {
+  const ComponentInstance& instance = model_.components[component];
+  return fmt::format("component '{}' ({})", instance.name, instance.type->name);
+}
+
+std::vector<System::Incident> System::incidents() const {
+  std::vector<Incident> found;
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    const auto& modes = slots_[c].instance->component->declaration().modes;
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+      const double count = modes_[slots_[c].mode_offset + m];
+      if (modes[m].incident_counter && count != 0.0)
+        found.push_back(Incident{static_cast<int>(c), &modes[m], count});
+    }
+  }
+  return found;
+}
+
+void System::component_failed(const Slot& slot, const char* stage, double t) const {
+  std::string message;
+  try {
+    throw;
+  } catch (const InterruptedError&) {
+    throw;
+  } catch (const ComponentError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    message = "out of memory (std::bad_alloc)";
+  } catch (const std::exception& error) {
+    message = error.what();
+  } catch (...) {
+    message = "it threw something that is not a std::exception";
+  }
+  throw ComponentError(fmt::format("component '{}' ({}) failed in its {} at t = {:.9g} s: {}",
+                                   slot.instance->name, slot.instance->type->name, stage, t,
+                                   message));
 }
 
 void System::rank_sampled_components() {
@@ -264,6 +464,7 @@ void System::build_slots() {
     for (const ModeSpec& mode : declaration.modes) modes_.push_back(mode.initial);
     slot.zero_crossing_offset = num_zero_crossings_;
     num_zero_crossings_ += static_cast<int>(declaration.zero_crossings.size());
+    zero_crossing_owner_.resize(num_zero_crossings_, static_cast<int>(c));
     if (declaration.sample.period > 0.0) {
       const auto key = std::make_pair(declaration.sample.period, declaration.sample.offset);
       auto [group, inserted] =
@@ -373,11 +574,18 @@ bool System::residual(double time, const double* y, const double* yp, double* r)
   const double t = settling_ ? frozen_time_ : time;
   const std::size_t n = start_y_.size();
   std::fill(r, r + n, 0.0);
-  for (const Slot& slot : slots_) {
-    Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
-                                nullptr);
-    equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
-    slot.instance->component->evaluate(equations);
+  // One handler for the whole loop (free while nothing throws); `current` names the culprit.
+  const Slot* current = nullptr;
+  try {
+    for (const Slot& slot : slots_) {
+      current = &slot;
+      Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
+                                  nullptr);
+      equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
+      slot.instance->component->evaluate(equations);
+    }
+  } catch (...) {
+    component_failed(*current, "residual", t);
   }
   // After the components: a kinetic variable's own equation is set, not added to.
   if (settling_) {
@@ -399,15 +607,16 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
     Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                                 modes_.data() + slot.mode_offset, nullptr);
     equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
-    slot.instance->component->evaluate(equations);
+    try {
+      slot.instance->component->evaluate(equations);
+    } catch (...) {
+      component_failed(slot, "residual", t);
+    }
     for (std::size_t i = 0; i < num_rows; ++i) {
       if (!std::isfinite(local_r_[i])) {
         if (finite && !first_non_finite_) {
-          const int row = slot.global_row[i];
           first_non_finite_ =
-              NonFiniteResidual{t, slot.instance->name,
-                                row < num_nets() ? "balance of " + variable_name(row)
-                                                 : "equation of " + variable_name(row)};
+              NonFiniteResidual{t, slot.instance->name, row_name(slot.global_row[i]), ""};
         }
         finite = false;
       }
@@ -429,30 +638,76 @@ void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D
       settling_ ? settling_damping_ : 0.0);
 }
 
-void System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {
+bool System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {
   const double t = settling_ ? frozen_time_ : time;
   std::fill(values, values + row_indices_.size(), 0.0);
-  for (const Slot& slot : slots_) {
-    gather(slot, y, yp);
-    if (slot.global_var.size() <= 4) {
-      local_jacobian(slot, t, cj, small_y_, small_yp_, small_r_, values);
-    } else {
-      local_jacobian(slot, t, cj, large_y_, large_yp_, large_r_, values);
+  const Slot* current = nullptr;
+  try {
+    for (const Slot& slot : slots_) {
+      current = &slot;
+      gather(slot, y, yp);
+      if (slot.global_var.size() <= 4) {
+        local_jacobian(slot, t, cj, small_y_, small_yp_, small_r_, values);
+      } else {
+        local_jacobian(slot, t, cj, large_y_, large_yp_, large_r_, values);
+      }
     }
+  } catch (...) {
+    component_failed(*current, "Jacobian", t);
   }
   if (settling_) {
     for (std::int64_t position : damped_position_) values[position] += settling_damping_;
   }
+  const std::size_t count = row_indices_.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!std::isfinite(values[k])) {
+      locate_non_finite_jacobian(t, cj, y, yp);
+      return false;
+    }
+  }
+  return true;
 }
 
-void System::zero_crossings(double t, const double* y, const double* yp, double* g) {
+void System::locate_non_finite_jacobian(double t, double cj, const double* y, const double* yp) {
+  if (first_non_finite_) return;
+  for (const Slot& slot : slots_) {
+    gather(slot, y, yp);
+    const auto record = [&](int row, int var, double value) {
+      if (std::isfinite(value) || first_non_finite_) return;
+      first_non_finite_ = NonFiniteResidual{t, slot.instance->name, row_name(slot.global_row[row]),
+                                            variable_name(slot.global_var[var])};
+    };
+    if (slot.global_var.size() <= 4) {
+      evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
+                              local_yp_.data(), modes_.data() + slot.mode_offset, cj, small_y_,
+                              small_yp_, small_r_, record);
+    } else {
+      evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
+                              local_yp_.data(), modes_.data() + slot.mode_offset, cj, large_y_,
+                              large_yp_, large_r_, record);
+    }
+    if (first_non_finite_) return;
+  }
+}
+
+std::string System::row_name(int row) const {
+  return row < num_nets() ? "balance of " + variable_name(row)
+                          : "equation of " + variable_name(row);
+}
+
+void System::zero_crossings(double t, const double* state, const double* yp, double* g) {
+  const double* y = refresh_signals(zero_crossing_signal_drivers_, t, state, yp);
   for (const Slot& slot : slots_) {
     const auto count = slot.instance->component->declaration().zero_crossings.size();
     if (count == 0) continue;
     gather(slot, y, yp);
     const LocalState state = local_state(slot, t);
-    slot.instance->component->zero_crossings(
-        state, std::span<double>(g + slot.zero_crossing_offset, count));
+    try {
+      slot.instance->component->zero_crossings(
+          state, std::span<double>(g + slot.zero_crossing_offset, count));
+    } catch (...) {
+      component_failed(slot, "zero-crossing functions", t);
+    }
   }
 }
 
@@ -466,8 +721,11 @@ void System::handle_zero_crossings(double t, const double* y, const double* yp, 
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset, declaration.modes.size()));
     for (std::size_t k = 0; k < count; ++k) {
       const int direction = found[slot.zero_crossing_offset + static_cast<int>(k)];
-      if (direction != 0) {
+      if (direction == 0) continue;
+      try {
         slot.instance->component->on_zero_crossing(static_cast<int>(k), direction, state, modes);
+      } catch (...) {
+        component_failed(slot, "zero-crossing handler", t);
       }
     }
   }
@@ -481,7 +739,11 @@ bool System::initialize_modes(double t, const double* y, const double* yp) {
     gather(slot, y, yp);
     const LocalState state = local_state(slot, t);
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset, declaration.modes.size()));
-    slot.instance->component->initialize_modes(state, modes);
+    try {
+      slot.instance->component->initialize_modes(state, modes);
+    } catch (...) {
+      component_failed(slot, "mode initialization", t);
+    }
   }
   return modes_ != before;
 }
@@ -510,7 +772,11 @@ void System::run_samples(const std::vector<int>& components, double t, const dou
     state.set_observed_inputs(observed_inputs_.data());
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset,
                                   slot.instance->component->declaration().modes.size()));
-    slot.instance->component->on_sample(state, modes);
+    try {
+      slot.instance->component->on_sample(state, modes);
+    } catch (...) {
+      component_failed(slot, "sample handler", t);
+    }
   }
 }
 
@@ -542,17 +808,27 @@ void System::evaluate_observables(const Slot& slot, double t, const double* y, c
   gather(slot, y, yp);
   Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                               modes_.data() + slot.mode_offset, local_observed_.data());
-  slot.instance->component->evaluate(equations);
+  try {
+    slot.instance->component->evaluate(equations);
+  } catch (...) {
+    component_failed(slot, "observables", t);
+  }
 }
 
 double System::next_time_event(double t) const {
   double next = kInfinity;
-  for (int c : timed_components_)
-    next = std::min(next, slots_[c].instance->component->next_time_event(t));
+  for (int c : timed_components_) {
+    try {
+      next = std::min(next, slots_[c].instance->component->next_time_event(t));
+    } catch (...) {
+      component_failed(slots_[c], "time events", t);
+    }
+  }
   return next;
 }
 
-void System::outputs(double t, const double* y, const double* yp, double* values) {
+void System::outputs(double t, const double* state, const double* yp, double* values) {
+  const double* y = refresh_signals(output_signal_drivers_, t, state, yp);
   for (std::size_t o = 0; o < output_unknown_.size(); ++o) {
     if (model_.outputs[o].source != OutputSource::kObservable) {
       values[o] = output_unknown_[o] >= 0 ? y[output_unknown_[o]] : std::nan("");

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,11 +17,33 @@
 
 namespace hpsim {
 
-// A non-finite residual: where it first appeared.
+// A non-finite residual or Jacobian entry: where it first appeared.
 struct NonFiniteResidual {
   double time = 0.0;
   std::string component;
   std::string row;
+  std::string column;  // a Jacobian entry's unknown; empty for a residual
+};
+
+// A component's code threw (a residual, an event or sample handler): what() names the
+// component, its type, the stage and the time, then the exception's own message.
+class ComponentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One declared physical range of one component instance (see RangeSpec), as the
+// simulator checks it.
+struct RangeCheck {
+  int component = -1;
+  RangeSpec range;
+  int unknown = -1;  // the unknown it reads directly; -1 for an observable
+};
+
+// A port that no connection names: its through variable is zero.
+struct UnconnectedPort {
+  int component = -1;
+  int port = -1;
 };
 
 class System {
@@ -53,8 +76,9 @@ class System {
   // The residual component by component through local buffers, recording the first
   // non-finite value: the slow path that names the culprit.
   bool residual_checked(double t, const double* y, const double* yp, double* r);
-  // CSC values of dF/dy + cj dF/dy' in the pattern below.
-  void jacobian(double t, const double* y, const double* yp, double cj, double* values);
+  // CSC values of dF/dy + cj dF/dy' in the pattern below. Returns false if an entry is
+  // not finite; first_non_finite() then names the component and the entry.
+  bool jacobian(double t, const double* y, const double* yp, double cj, double* values);
   const std::vector<std::int64_t>& column_starts() const { return column_starts_; }
   const std::vector<std::int64_t>& row_indices() const { return row_indices_; }
   std::size_t nonzeros() const { return row_indices_.size(); }
@@ -70,6 +94,28 @@ class System {
   bool initialize_modes(double t, const double* y, const double* yp);
   // The name of zero crossing `index` ("relay.upper"), for diagnostics.
   std::string zero_crossing_name(int index) const;
+  // The component that owns zero crossing `index`.
+  int zero_crossing_component(int index) const { return zero_crossing_owner_[index]; }
+  // True when component `c` has the same modes in `modes` (a copy of modes()) as now.
+  bool same_modes(int component, const std::vector<double>& modes) const;
+
+  // Physical ranges: one check per declared range (a range on a net's across value that
+  // another component already declares the same is checked once).
+  const std::vector<RangeCheck>& range_checks() const { return range_checks_; }
+  // The value each check reads at (t, y, y'), in range_checks() order.
+  void range_values(double t, const double* y, const double* yp, double* values);
+  // "component 'tyre' (vehicle.tyre_vertical)"
+  std::string component_label(int component) const;
+
+  // Ports that no connection names and that are not optional (see Builder::optional_port).
+  const std::vector<UnconnectedPort>& unconnected_ports() const { return unconnected_; }
+  // Incident counters (Builder::incident_counter) and their values now.
+  struct Incident {
+    int component = -1;
+    const ModeSpec* spec = nullptr;
+    double count = 0.0;
+  };
+  std::vector<Incident> incidents() const;
 
   struct SampleGroup {
     double period = 0.0;
@@ -97,6 +143,11 @@ class System {
 
   // Values of the model's outputs at (t, y, y').
   void outputs(double t, const double* y, const double* yp, double* values);
+  // Zero-crossing functions and outputs are often asked for at a state that IDA
+  // interpolated within a step, where it carries algebraic unknowns without error
+  // control: a road height between two steps of a wheel in free flight can be far off
+  // while every step point is exact. Both therefore read the signals they depend on
+  // re-evaluated from their drivers (in signal-flow order) at that state.
   // The value of one output (or observed input) at (t, y, y').
   double output_value(const Output& source, double t, const double* y, const double* yp);
   // The unknown behind an across or variable output; -1 for an observable (or an
@@ -129,6 +180,20 @@ class System {
   void evaluate_observables(const Slot& slot, double t, const double* y, const double* yp);
 
   void gather(const Slot& slot, const double* y, const double* yp);
+  void build_range_checks();
+  // The drivers of the signal nets that `readers` read, directly or through other signal
+  // blocks, ordered so that each comes after the drivers of its own inputs.
+  std::vector<int> signal_drivers_upstream_of(const std::vector<int>& readers) const;
+  // `y` with the signal nets driven by `drivers` re-evaluated at (t, y, y'): refreshed_y_.
+  const double* refresh_signals(const std::vector<int>& drivers, double t, const double* y,
+                                const double* yp);
+  void find_unconnected_ports();
+  // Inside a catch block: rethrows what component `slot` threw as a ComponentError that
+  // names it, the stage ("residual") and the time; InterruptedError passes unchanged.
+  [[noreturn]] void component_failed(const Slot& slot, const char* stage, double t) const;
+  // Finds the first non-finite local Jacobian entry (the slow path that names it).
+  void locate_non_finite_jacobian(double t, double cj, const double* y, const double* yp);
+  std::string row_name(int row) const;
   LocalState local_state(const Slot& slot, double t);
   template <class D>
   void local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
@@ -163,6 +228,12 @@ class System {
   std::vector<int> output_unknown_;       // unknown of each across/variable output, or -1
   std::vector<int> timed_components_;     // components that declared time events
   std::optional<NonFiniteResidual> first_non_finite_;
+  std::vector<int> zero_crossing_owner_;  // component of each zero crossing
+  std::vector<RangeCheck> range_checks_;
+  std::vector<int> observed_range_components_;  // components with observable ranges
+  std::vector<UnconnectedPort> unconnected_;
+  std::vector<int> zero_crossing_signal_drivers_, output_signal_drivers_;
+  std::vector<double> refreshed_y_;
 
   // Scratch for local evaluation, sized for the largest component.
   std::vector<double> local_y_, local_yp_, local_r_, local_observed_;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -34,7 +35,6 @@ struct CallbackData {
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
   double max_wall = 0.0;  // s; 0: no limit
   long residuals = 0;
-  double time_reached = 0.0;
   bool sparse = true;
   std::vector<double> sparse_values;  // dense path: CSC values before scattering
   std::exception_ptr exception;
@@ -43,7 +43,7 @@ struct CallbackData {
 
 // Throws when the run is over its wall-time limit or has been interrupted.
 void check_limits(const CallbackData& data, double t) {
-  throw_if_interrupted(fmt::format("at t = {:.9g} s", t));
+  if (interruption_signal() != 0) throw_if_interrupted(fmt::format("at t = {:.9g} s", t));
   if (data.max_wall <= 0.0) return;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - data.wall_start).count();
@@ -59,9 +59,9 @@ void check_limits(const CallbackData& data, double t) {
 int residual_callback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
   auto* data = static_cast<CallbackData*>(user);
   try {
-    // Checked here, not only between outputs, so that a run stuck in tiny steps inside one
-    // output interval still stops; every 64 residuals, to keep the clock off the hot path.
-    if (++data->residuals % 64 == 0) check_limits(*data, t);
+    // The interruption flag is read at every residual, so a large model whose residuals are
+    // slow still stops at once; the clock only every 64, to keep it off the hot path.
+    if (interruption_signal() != 0 || ++data->residuals % 64 == 0) check_limits(*data, t);
     const bool finite = data->system->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                                                N_VGetArrayPointer(r));
     return finite ? 0 : 1;  // 1: recoverable, IDA retries with a smaller step
@@ -76,14 +76,17 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_
   auto* data = static_cast<CallbackData*>(user);
   System& system = *data->system;
   try {
+    check_limits(*data, t);
+    bool finite = true;
     if (data->sparse) {
       std::copy(system.column_starts().begin(), system.column_starts().end(),
                 SM_INDEXPTRS_S(jacobian));
       std::copy(system.row_indices().begin(), system.row_indices().end(), SM_INDEXVALS_S(jacobian));
-      system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj, SM_DATA_S(jacobian));
+      finite = system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
+                               SM_DATA_S(jacobian));
     } else {
-      system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
-                      data->sparse_values.data());
+      finite = system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
+                               data->sparse_values.data());
       SUNMatZero(jacobian);
       const auto& starts = system.column_starts();
       const auto& rows = system.row_indices();
@@ -93,7 +96,7 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_
           column[rows[k]] = data->sparse_values[k];
       }
     }
-    return 0;
+    return finite ? 0 : 1;  // 1: recoverable, as for a residual
   } catch (...) {
     data->exception = std::current_exception();
     return -1;
@@ -152,16 +155,43 @@ std::string hint_for(int flag) {
   }
 }
 
+// How far `value` lies outside `range` (its bounds widened by its tolerance); a NaN is
+// outside by infinity, a value inside gives a negative number.
+double distance_outside(const RangeSpec& range, double value) {
+  if (std::isnan(value)) return kInfinity;
+  const Bounds& bounds = range.bounds;
+  const double lowest = bounds.lower - range.tolerance;
+  const double highest = bounds.upper + range.tolerance;
+  // An open bound without slack excludes the bound itself: a gas volume of exactly 0.
+  const double at_open_bound = std::numeric_limits<double>::min();
+  if (value < lowest || (bounds.lower_open && range.tolerance == 0.0 && value == lowest))
+    return std::max(lowest - value, at_open_bound);
+  if (value > highest || (bounds.upper_open && range.tolerance == 0.0 && value == highest))
+    return std::max(value - highest, at_open_bound);
+  return -1.0;
+}
+
+std::string bounds_text(const RangeSpec& range, const std::string& unit) {
+  std::string text = range.bounds.to_string(unit);
+  if (range.tolerance > 0.0) {
+    text += fmt::format(" (within {:g}{})", range.tolerance,
+                        unit.empty() || unit == "1" ? "" : " " + unit);
+  }
+  return text;
+}
+
 class Integrator {
  public:
-  Integrator(System& system, const SimulationSettings& settings)
-      : system_(system), settings_(settings) {
+  Integrator(System& system, const SimulationSettings& settings, RunMonitor* monitor)
+      : system_(system), settings_(settings), monitor_(monitor) {
     data_.system = &system;
     const auto n = static_cast<sunindextype>(system.size());
     if (n == 0) throw SimulationError("the model has no unknowns to integrate");
     check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
     y_ = N_VNew_Serial(n, context_);
     yp_ = N_VNew_Serial(n, context_);
+    output_y_ = N_VNew_Serial(n, context_);
+    output_yp_ = N_VNew_Serial(n, context_);
     weights_ = N_VNew_Serial(n, context_);
     std::vector<double> start = system.start_y();
     if (settings.start_at_equilibrium) solve_static_equilibrium(system, settings.t_start, start);
@@ -186,14 +216,15 @@ class Integrator {
     // A model without states keeps them in, or nothing would limit its step.
     const bool has_states = std::any_of(system.differential().begin(), system.differential().end(),
                                         [](double d) { return d > 0.5; });
-    if (has_states) check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
+    if (has_states && !std::getenv("HPSIM_NOSUPPRESS"))
+      check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     N_VDestroy(id);
     check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
     if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");
     if (settings.initial_step > 0)
       check(IDASetInitStep(ida_, settings.initial_step), "IDASetInitStep");
     if (system.num_zero_crossings() > 0) {
-      check(IDARootInit(ida_, system.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
+      init_roots();
     }
     data_.sparse = settings.linear_solver == "klu" ||
                    (settings.linear_solver == "auto" && n > kDenseThreshold);
@@ -212,15 +243,14 @@ class Integrator {
     check(IDASetJacFn(ida_, jacobian_callback), "IDASetJacFn");
     statistics_.unknowns = system.size();
     statistics_.nonzeros = system.nonzeros();
+    first_violation_.assign(system.range_checks().size(), -1);
   }
 
   ~Integrator() {
     IDAFree(&ida_);
     SUNLinSolFree(solver_);
     SUNMatDestroy(matrix_);
-    N_VDestroy(y_);
-    N_VDestroy(yp_);
-    N_VDestroy(weights_);
+    for (N_Vector vector : {y_, yp_, output_y_, output_yp_, weights_}) N_VDestroy(vector);
     SUNContext_Free(&context_);
   }
 
@@ -229,12 +259,7 @@ class Integrator {
 
   // The consistent state at t_start after any static solve or settling.
   void start_state(std::vector<double>& y, std::vector<double>& yp) {
-    const double t0 = settings_.t_start;
-    if (settings_.start_settled) settle(t0);
-    make_consistent(t0 + settings_.output_interval);
-    if (system_.initialize_modes(t0, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
-      restart(t0, t0 + settings_.output_interval);
-    }
+    start(settings_.t_start);
     const double* values = N_VGetArrayPointer(y_);
     const double* rates = N_VGetArrayPointer(yp_);
     y.assign(values, values + system_.size());
@@ -245,89 +270,174 @@ class Integrator {
     const double t0 = settings_.t_start;
     const double t_end = settings_.t_end;
     const double interval = settings_.output_interval;
-    std::vector<long long> next_sample(system_.sample_groups().size());
-    for (std::size_t g = 0; g < next_sample.size(); ++g) {
+    next_sample_.assign(system_.sample_groups().size(), 0);
+    for (std::size_t g = 0; g < next_sample_.size(); ++g) {
       const auto& group = system_.sample_groups()[g];
-      next_sample[g] = static_cast<long long>(std::ceil((t0 - group.offset) / group.period - 1e-9));
-      next_sample[g] = std::max(next_sample[g], 0LL);
+      next_sample_[g] =
+          static_cast<long long>(std::ceil((t0 - group.offset) / group.period - 1e-9));
+      next_sample_[g] = std::max(next_sample_[g], 0LL);
     }
-    auto sample_time = [&](std::size_t g) {
-      const auto& group = system_.sample_groups()[g];
-      return group.offset + static_cast<double>(next_sample[g]) * group.period;
-    };
-    auto same_time = [](double a, double b) {
-      return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
-    };
 
     double t = t0;
-    if (settings_.start_settled) settle(t0);
-    make_consistent(t0 + interval);
-    if (system_.initialize_modes(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
-      restart(t, t0 + interval);
-    }
-    if (fire_samples(t, next_sample, sample_time, same_time)) restart(t, t0 + interval);
-    record(sink, t);
+    start(t0);
+    discrete_change(t, t0 + interval, [&] { return fire_samples(t); });
+    make_modes_consistent(t, t0 + interval);  // modes set from the start state agree with it
+    check_ranges(t);
+    record(sink, t, y_, yp_);
     long long output_index = 1;
-    int events_at_instant = 0;
-    double last_event_time = -kInfinity;
+    auto output_time = [&] {
+      return std::min(t0 + static_cast<double>(output_index) * interval, t_end);
+    };
 
+    // The next stop is fixed until it is reached or a discrete change moves it: asked
+    // again a hair before a time event, a component may already name the one after it.
+    auto next_stop = [&] {
+      double stop = std::min(t_end, system_.next_time_event(t));
+      for (std::size_t g = 0; g < next_sample_.size(); ++g) stop = std::min(stop, sample_time(g));
+      check(IDASetStopTime(ida_, stop), "IDASetStopTime");
+      return stop;
+    };
+    double t_stop = next_stop();
     while (t < t_end && !same_time(t, t_end)) {
-      const double t_output = std::min(t0 + static_cast<double>(output_index) * interval, t_end);
-      double t_stop = std::min(t_end, system_.next_time_event(t));
-      for (std::size_t g = 0; g < next_sample.size(); ++g)
-        t_stop = std::min(t_stop, sample_time(g));
-      check(IDASetStopTime(ida_, t_stop), "IDASetStopTime");
-      const double t_out = std::min(t_output, t_stop);
       sunrealtype t_reached = t;
-      // Also between outputs: interpolated outputs call no residual.
+      // Also between steps: interpolated outputs call no residual.
       check_limits(data_, t);
-      const int flag = IDASolve(ida_, t_out, &t_reached, y_, yp_, IDA_NORMAL);
+      // One step at a time, so that every accepted step's state is checked against the
+      // physical ranges; outputs are interpolated within the step.
+      const int flag =
+          IDASolve(ida_, std::min(output_time(), t_stop), &t_reached, y_, yp_, IDA_ONE_STEP);
       if (flag < 0) fail(flag, "integration");
+      if (std::getenv("HPSIM_DEBUG")) {
+        fprintf(stderr, "STEP t=%.9g reached=%.9g flag=%d y=", t, t_reached, flag);
+        for (int i = 0; i < system_.size(); ++i)
+          fprintf(stderr, " %s=%.6g", system_.variable_name(i).c_str(), N_VGetArrayPointer(y_)[i]);
+        fprintf(stderr, "\n");
+      }
+      // IDA counts max_steps within one call; taking one step per call, the count is ours.
+      if (++steps_since_output_ > settings_.max_steps) {
+        data_.last_ida_message =
+            fmt::format("more than max_steps = {} steps without reaching the next output time",
+                        settings_.max_steps);
+        fail(IDA_TOO_MUCH_WORK, "integration");
+      }
+      for (double t_output = output_time(); t_output < t_reached && !same_time(t_output, t_reached);
+           t_output = output_time()) {
+        check(IDAGetDky(ida_, t_output, 0, output_y_), "IDAGetDky");
+        check(IDAGetDky(ida_, t_output, 1, output_yp_), "IDAGetDky");
+        record(sink, t_output, output_y_, output_yp_);
+        ++output_index;
+      }
       t = t_reached;
+      check_ranges(t);
       if (flag == IDA_ROOT_RETURN) {
         std::vector<int> found(system_.num_zero_crossings());
         check(IDAGetRootInfo(ida_, found.data()), "IDAGetRootInfo");
-        if (same_time(t, last_event_time)) {
-          if (++events_at_instant > kMaxEventsAtOneInstant) fail_chattering(t, found);
-        } else {
-          events_at_instant = 0;
-          last_event_time = t;
-        }
-        system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
-                                      found.data());
-        ++statistics_.zero_crossing_events;
-        restart(t, t + interval);
+        count_event_at(t, found);
+        discrete_change(t, t + interval, [&] {
+          system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
+                                        found.data());
+          ++statistics_.zero_crossing_events;
+          return true;
+        });
+        t_stop = next_stop();
       } else if (same_time(t, t_stop)) {
         // A sample hit at t_end runs too, so the last output row shows what it held.
-        const bool fired = fire_samples(t, next_sample, sample_time, same_time);
-        if (!same_time(t, t_end) || fired) restart(t, t + interval);
+        discrete_change(t, t + interval, [&] { return fire_samples(t) || !same_time(t, t_end); });
+        if (!same_time(t, t_end)) t_stop = next_stop();
       }
       // Outputs at an event instant show the values after it (right-continuous).
-      if (same_time(t, t_output)) {
-        record(sink, t);
+      if (same_time(t, output_time())) {
+        record(sink, t, y_, yp_);
         ++output_index;
       }
     }
     collect_statistics();
+    for (const System::Incident& incident : system_.incidents()) {
+      statistics_.incidents.push_back(Incident{system_.model().components[incident.component].name,
+                                               incident.spec->name, incident.spec->description,
+                                               incident.count});
+    }
+    for (int index : violation_order_) statistics_.violations.push_back(violations_[index]);
     return statistics_;
   }
 
  private:
+  static bool same_time(double a, double b) {
+    return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
+  }
+
+  double sample_time(std::size_t group) const {
+    const auto& sampled = system_.sample_groups()[group];
+    return sampled.offset + static_cast<double>(next_sample_[group]) * sampled.period;
+  }
+
   void check(int flag, const char* call) {
     if (flag < 0) fail(flag, call);
   }
 
+  // Settling, consistent values and modes at t0: what both a run and start_state() begin with.
+  void start(double t0) {
+    if (settings_.start_settled) settle(t0);
+    make_consistent(t0 + settings_.output_interval);
+    if (system_.initialize_modes(t0, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_))) {
+      restart(t0, t0 + settings_.output_interval);
+    }
+    if (settings_.start_settled) report_rest_at_limits(t0);
+  }
+
+  // Applies a discrete change at t (`change` fires events or runs samples and says whether
+  // anything changed), restarts the solver, and then switches every mode that the new
+  // state contradicts: a zero-crossing function left positive (see
+  // Component::zero_crossings) fires at once, and the solver restarts again, until none
+  // is. IDA compares signs only from the restart on, so without this a tyre whose road
+  // stepped away from it at a sample hit would never lift off.
+  template <class Change>
+  void discrete_change(double t, double t_next, Change&& change) {
+    if (!change()) return;
+    restart(t, t_next);
+    make_modes_consistent(t, t_next);
+  }
+
+  void make_modes_consistent(double t, double t_next) {
+    const int n = system_.num_zero_crossings();
+    if (n == 0) return;
+    std::vector<double> g(n);
+    std::vector<int> crossed(n);
+    for (int round = 0;; ++round) {
+      system_.zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), g.data());
+      bool any = false;
+      for (int i = 0; i < n; ++i) {
+        crossed[i] = g[i] > 0.0 ? 1 : 0;
+        any = any || crossed[i] != 0;
+      }
+      if (!any) return;
+      if (round >= kMaxEventsAtOneInstant) fail_chattering(t, crossed);
+      system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
+                                    crossed.data());
+      statistics_.zero_crossing_events += std::count(crossed.begin(), crossed.end(), 1);
+      restart(t, t_next);
+      check_limits(data_, t);
+    }
+  }
+
+  void count_event_at(double t, const std::vector<int>& found) {
+    if (same_time(t, last_event_time_)) {
+      if (++events_at_instant_ > kMaxEventsAtOneInstant) fail_chattering(t, found);
+    } else {
+      events_at_instant_ = 0;
+      last_event_time_ = t;
+    }
+  }
+
   // Runs the sampled components due at t, rank by rank (System::sample_rank): before a
   // rank runs, the signals are made consistent with what the ranks before it output.
-  template <class SampleTime, class SameTime>
-  bool fire_samples(double t, std::vector<long long>& next_sample, SampleTime sample_time,
-                    SameTime same_time) {
+  bool fire_samples(double t) {
     std::vector<int> due;
-    for (std::size_t g = 0; g < next_sample.size(); ++g) {
+    for (std::size_t g = 0; g < next_sample_.size(); ++g) {
       if (!same_time(sample_time(g), t)) continue;
       const auto& members = system_.sample_groups()[g].components;
       due.insert(due.end(), members.begin(), members.end());
-      ++next_sample[g];
+      ++next_sample_[g];
       ++statistics_.sample_hits;
     }
     if (due.empty()) return false;
@@ -343,6 +453,84 @@ class Integrator {
       first = last;
     }
     return true;
+  }
+
+  // Checks every declared physical range at the current state (an accepted step, or the
+  // state after a discrete change). Under on_violation: error the first violation stops
+  // the run; under warn it is reported once and the run goes on.
+  void check_ranges(double t) {
+    const auto& checks = system_.range_checks();
+    if (checks.empty()) return;
+    range_values_.resize(checks.size());
+    system_.range_values(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), range_values_.data());
+    for (std::size_t k = 0; k < checks.size(); ++k) {
+      const double distance = distance_outside(checks[k].range, range_values_[k]);
+      if (distance >= 0.0) record_violation(k, t, range_values_[k], distance);
+    }
+  }
+
+  void record_violation(std::size_t check_index, double t, double value, double distance) {
+    int& index = first_violation_[check_index];
+    if (index >= 0) {
+      RangeViolation& seen = violations_[index];
+      ++seen.steps;
+      if (distance > worst_distance_[index]) {
+        worst_distance_[index] = distance;
+        seen.worst_time = t;
+        seen.worst_value = value;
+      }
+      return;
+    }
+    const RangeCheck& check = system_.range_checks()[check_index];
+    const ComponentInstance& instance = system_.model().components[check.component];
+    const Declaration& declaration = instance.component->declaration();
+    RangeViolation violation;
+    violation.component = instance.name;
+    violation.type = instance.type->name;
+    violation.location = instance.location;
+    violation.subject = declaration.range_subject(check.range);
+    violation.unit = declaration.range_unit(check.range);
+    violation.bounds = bounds_text(check.range, violation.unit);
+    violation.description = check.range.description;
+    violation.time = violation.worst_time = t;
+    violation.value = violation.worst_value = value;
+    violation.steps = 1;
+    if (settings_.on_violation == ViolationPolicy::kError) {
+      throw SimulationError(fmt::format(
+          "simulation stopped at t = {:.9g} s: {}\nhint: the model has left the range its "
+          "equations hold in; look at what drives it there (a flow drawn from a closed volume, "
+          "a load beyond what the design carries, a parameter far from its usual value). With "
+          "on_violation: warn the run goes on and lists every variable that leaves its range",
+          t, violation.message()));
+    }
+    index = static_cast<int>(violations_.size());
+    violations_.push_back(violation);
+    worst_distance_.push_back(distance);
+    violation_order_.push_back(index);
+    if (monitor_ != nullptr) monitor_->warning(violation.message());
+  }
+
+  // After `start: settle`: a variable resting at or beyond a bound of its range (a damper
+  // on its end stop) makes a start state nobody wants, even within the range's tolerance.
+  void report_rest_at_limits(double t) {
+    const auto& checks = system_.range_checks();
+    if (checks.empty() || monitor_ == nullptr) return;
+    std::vector<double> values(checks.size());
+    system_.range_values(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), values.data());
+    for (std::size_t k = 0; k < checks.size(); ++k) {
+      RangeSpec exact = checks[k].range;
+      exact.tolerance = 0.0;
+      if (distance_outside(exact, values[k]) < 0.0) continue;
+      const Declaration& declaration =
+          system_.model().components[checks[k].component].component->declaration();
+      const std::string unit = declaration.range_unit(exact);
+      monitor_->warning(fmt::format(
+          "{}: {} rests at the limit of its range after `start: settle`: {} = {:.6g} {}, range "
+          "{} ({}); the model starts there",
+          system_.model().components[checks[k].component].location.to_string(),
+          system_.component_label(checks[k].component), declaration.range_subject(exact), values[k],
+          unit, bounds_text(exact, unit), exact.description));
+    }
   }
 
   // A damped pseudo-transient at frozen time t0 until the mechanical velocities have died
@@ -367,11 +555,17 @@ class Integrator {
     for (int var : system_.damped_velocities())
       N_VGetArrayPointer(y_)[var] = system_.start_y()[var];
     system_.set_settling(false);
-    if (system_.num_zero_crossings() > 0) {
-      check(IDARootInit(ida_, system_.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
-    }
+    if (system_.num_zero_crossings() > 0) init_roots();
     collect_statistics();
     check(IDAReInit(ida_, t0, y_, yp_), "IDAReInit");
+  }
+
+  // Root finding on every zero crossing, for rises only: a falling function moves further
+  // into its mode (see Component::zero_crossings).
+  void init_roots() {
+    check(IDARootInit(ida_, system_.num_zero_crossings(), zero_crossing_callback), "IDARootInit");
+    std::vector<int> rising(system_.num_zero_crossings(), 1);
+    check(IDASetRootDirection(ida_, rising.data()), "IDASetRootDirection");
   }
 
   void make_consistent(double t_next) {
@@ -387,9 +581,10 @@ class Integrator {
     make_consistent(t_next);
   }
 
-  void record(OutputSink& sink, double t) {
+  void record(OutputSink& sink, double t, N_Vector y, N_Vector yp) {
+    steps_since_output_ = 0;
     outputs_.resize(system_.model().outputs.size());
-    system_.outputs(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), outputs_.data());
+    system_.outputs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), outputs_.data());
     sink.record(t, outputs_);
   }
 
@@ -423,30 +618,82 @@ class Integrator {
   }
 
   [[noreturn]] void fail(int flag, const std::string& stage) {
-    if (data_.exception) std::rethrow_exception(data_.exception);
     sunrealtype t_now = settings_.t_start;
     IDAGetCurrentTime(ida_, &t_now);
+    if (data_.exception) {
+      try {
+        std::rethrow_exception(data_.exception);
+      } catch (const ComponentError& error) {
+        throw SimulationError(fmt::format("simulation failed at t = {:.9g} s during {}: {}", t_now,
+                                          stage, error.what()));
+      }
+    }
     std::string text = fmt::format("simulation failed at t = {:.9g} s during {}: {}", t_now, stage,
                                    flag_name(flag));
-    if (!data_.last_ida_message.empty()) text += "\n  IDA: " + data_.last_ida_message;
-    if (const auto& bad = system_.first_non_finite()) {
-      text += fmt::format("\n  non-finite residual at t = {:.9g} s in component '{}' ({})",
-                          bad->time, bad->component, bad->row);
+    // A non-finite value is the cause whatever IDA's flag says: it goes first.
+    const auto& bad = system_.first_non_finite();
+    if (bad) {
+      text +=
+          bad->column.empty()
+              ? fmt::format("\n  non-finite residual at t = {:.9g} s in component '{}' ({})",
+                            bad->time, bad->component, bad->row)
+              : fmt::format(
+                    "\n  non-finite Jacobian entry at t = {:.9g} s in component '{}': d({})/d({})",
+                    bad->time, bad->component, bad->row, bad->column);
     }
+    if (!data_.last_ida_message.empty()) text += "\n  IDA: " + data_.last_ida_message;
     text += largest_errors();
+    for (int index : violation_order_)
+      text += "\n  earlier, outside its physical range: " + violations_[index].message();
     const std::vector<double> y(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + system_.size());
     const std::vector<double> yp(N_VGetArrayPointer(yp_), N_VGetArrayPointer(yp_) + system_.size());
-    if (const auto singular = singular_unknowns(system_, t_now, y, yp)) {
+    const std::string unconnected = unconnected_ports();
+    if (!unconnected.empty()) {
+      text += "\n  ports connected to nothing (zero " + unconnected;
+    }
+    double step = 0.0;
+    IDAGetCurrentStep(ida_, &step);
+    // A double resolves t only to about 1e-16 |t|: far from t = 0 no step is small enough.
+    const double resolution = 1e3 * std::numeric_limits<double>::epsilon() * std::fabs(t_now);
+    if (bad) {
+      text +=
+          "\nhint: a component computed a value that is not a number (a square root or power of "
+          "a negative value, a division by zero): look at its parameters and at the state named "
+          "above; a physical-range warning before the failure usually shows how it got there";
+    } else if (const auto singular = singular_unknowns(system_, t_now, y, yp)) {
       text += "\n  " + *singular;
       text +=
           "\nhint: a net or circuit that has no storage and nothing imposing its value (a "
           "pressure no volume, tank or source holds; a velocity no mass or ground holds), or "
           "two components fixing the same unknown: add the missing element or remove the extra "
           "one";
+    } else if ((flag == IDA_CONV_FAIL || flag == IDA_ERR_FAIL || flag == IDA_TOO_MUCH_WORK) &&
+               step > 0.0 && step <= resolution) {
+      text += fmt::format(
+          "\nhint: at t = {:.6g} s a double resolves time only to about {:.3g} s, and the step "
+          "the model needs ({:.3g} s) is below that: run over a shorter span, or start it "
+          "nearer t = 0 (t_start)",
+          t_now, std::numeric_limits<double>::epsilon() * std::fabs(t_now), step);
+    } else if (!unconnected.empty()) {
+      text +=
+          "\nhint: an open port carries no flow, force or torque; a component that needs one "
+          "there (a spring whose far end moves with nothing, a cylinder chamber with no fluid "
+          "path) leaves the DAE without a solution: connect the ports above, or declare the "
+          "ones meant to stay open";
     } else {
       text += "\nhint: " + hint_for(flag);
     }
     throw SimulationError(text);
+  }
+
+  // "flow, force or torque): 'spring.b', 'cyl.rebound'", or "" when every port is connected.
+  std::string unconnected_ports() const {
+    std::string names;
+    for (const UnconnectedPort& open : system_.unconnected_ports()) {
+      names += fmt::format("{}'{}'", names.empty() ? "" : ", ",
+                           system_.model().port_name(PortRef{open.component, open.port}));
+    }
+    return names.empty() ? names : "flow, force or torque): " + names;
   }
 
   // The variables with the largest weighted local error estimate.
@@ -481,28 +728,50 @@ class Integrator {
 
   System& system_;
   const SimulationSettings& settings_;
+  RunMonitor* monitor_ = nullptr;
   CallbackData data_;
   SUNContext context_ = nullptr;
   void* ida_ = nullptr;
   N_Vector y_ = nullptr;
   N_Vector yp_ = nullptr;
+  N_Vector output_y_ = nullptr;  // interpolated at an output time
+  N_Vector output_yp_ = nullptr;
   N_Vector weights_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver solver_ = nullptr;
   SolverStatistics statistics_;
   std::vector<double> outputs_;
+  std::vector<long long> next_sample_;
+  long long steps_since_output_ = 0;
+  int events_at_instant_ = 0;
+  double last_event_time_ = -kInfinity;
+  std::vector<double> range_values_;
+  std::vector<int> first_violation_;  // per range check: index into violations_, or -1
+  std::vector<RangeViolation> violations_;
+  std::vector<double> worst_distance_;
+  std::vector<int> violation_order_;
 };
 
 }  // namespace
 
-SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink) {
-  Integrator integrator(system, settings);
+std::string RangeViolation::message() const {
+  const std::string where = location.line > 0 ? location.to_string() + ": " : "";
+  const std::string unit_suffix = unit.empty() || unit == "1" ? "" : " " + unit;
+  return fmt::format(
+      "{}component '{}' ({}): at t = {:.9g} s {} = {:.6g}{} left its physical "
+      "range {} ({})",
+      where, component, type, time, subject, value, unit_suffix, bounds, description);
+}
+
+SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink,
+                          RunMonitor* monitor) {
+  Integrator integrator(system, settings, monitor);
   return integrator.run(sink);
 }
 
 void start_state(System& system, const SimulationSettings& settings, std::vector<double>& y,
                  std::vector<double>& yp) {
-  Integrator integrator(system, settings);
+  Integrator integrator(system, settings, nullptr);
   integrator.start_state(y, yp);
 }
 

@@ -18,6 +18,32 @@
 
 namespace hpsim {
 
+// A physical range (RangeSpec) that a run left: the first accepted step outside it, the
+// farthest outside, and how many accepted steps were outside.
+struct RangeViolation {
+  std::string component;  // instance name
+  std::string type;
+  SourceLocation location;  // of the component in its netlist
+  std::string subject;      // "p at port a", "force"
+  std::string unit;
+  std::string bounds;  // "> 0 Pa"
+  std::string description;
+  double time = 0.0, value = 0.0;              // first accepted step outside
+  double worst_time = 0.0, worst_value = 0.0;  // farthest outside
+  long steps = 0;                              // accepted steps outside
+  // "t = 3.8 s: component 'tyre' (vehicle.tyre_vertical) force = -9021 N left its
+  // physical range >= 0 N (why)"
+  std::string message() const;
+};
+
+// An incident counter (Builder::incident_counter) that is not zero at the end of a run.
+struct Incident {
+  std::string component;
+  std::string name;
+  std::string description;
+  double count = 0.0;
+};
+
 struct SolverStatistics {
   long steps = 0;
   long residual_evaluations = 0;
@@ -31,6 +57,17 @@ struct SolverStatistics {
   std::size_t unknowns = 0;
   std::size_t nonzeros = 0;
   std::string linear_solver;
+  std::vector<RangeViolation> violations;  // on_violation: warn; empty after a clean run
+  std::vector<Incident> incidents;
+};
+
+// What a run tells its caller while it goes (the CLI prints, a batch collects).
+class RunMonitor {
+ public:
+  virtual ~RunMonitor() = default;
+  // A physical range left for the first time (under on_violation: warn), or a start state
+  // resting at a range's limit after `start: settle`.
+  virtual void warning(const std::string& message) = 0;
 };
 
 // Receives the outputs at each output time.
@@ -50,7 +87,11 @@ class SimulationError : public std::runtime_error {
 // Integrates `system` over model.settings, recording outputs into `sink`. Throws
 // SimulationError when it fails or exceeds settings.max_wall, InterruptedError when
 // interrupted.
-SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink);
+// Under on_violation: warn, each variable that leaves its physical range is reported to
+// `monitor` (if given) the first time and listed in the statistics; under error the run
+// stops with a SimulationError naming it.
+SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink,
+                          RunMonitor* monitor = nullptr);
 
 // The consistent start state (y, y') at t_start, after `start: equilibrium` or `settle`.
 void start_state(System& system, const SimulationSettings& settings, std::vector<double>& y,

@@ -65,7 +65,28 @@ TEST(Truck, AStepSteerToTheLeftYawsToTheLeft) {
   EXPECT_GT(yaw_rate.back(), 0.01);      // z up: a left turn has a positive yaw rate
 }
 
-TEST(Tyre, LiftsOffWithZeroForceAndTouchesDownAgain) {
+// The contact switches of a wheel bouncing on a sine road, by fine fixed steps of
+// m x'' = -m g + F, F = k d - c v while d > 0 and k d - c v > 0 (else 0), d = d0 + z_r - x.
+std::vector<double> reference_contact_switches(double t_end) {
+  const double m = 100.0, k = 200e3, c = 500.0, g = 9.80665, dt = 1e-6;
+  double x = 0.0, v = 0.0;
+  bool in_contact = true;
+  std::vector<double> switches;
+  for (long i = 0; i * dt <= t_end; ++i) {
+    const double t = i * dt;
+    const double d = m * g / k + 0.1 * std::sin(2.0 * M_PI * 4.0 * t) - x;
+    const bool pushing = d > 0.0 && k * d - c * v > 0.0;
+    if (pushing != in_contact) switches.push_back(t);
+    in_contact = pushing;
+    v += (-g + (pushing ? (k * d - c * v) / m : 0.0)) * dt;
+    x += v * dt;
+  }
+  return switches;
+}
+
+TEST(Tyre, LiftsOffAndTouchesDownWhenAFineStepReferenceDoes) {
+  // The road's acceleration amplitude (0.1 m (8 pi/s)^2 = 63 m/s^2) far exceeds g: the
+  // wheel is thrown off, flies for most of a second, lands and is thrown off again.
   const auto run = testing::simulate_text(R"(
 components:
   road: {type: vehicle.road, kind: sine, amplitude: 0.1 m, frequency: 4 Hz}
@@ -78,11 +99,16 @@ outputs: {force: tyre.force}
 simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
 )");
   const auto force = run.column("force");
-  const auto airborne =
-      std::count_if(force.begin(), force.end(), [](double f) { return f == 0.0; });
-  EXPECT_GT(airborne, 50);                            // it left the road ...
-  EXPECT_GT(run.statistics.zero_crossing_events, 4);  // ... several times
-  EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // and landed
+  std::vector<double> switches;
+  for (std::size_t i = 1; i < force.size(); ++i) {
+    if ((force[i] > 0.0) != (force[i - 1] > 0.0)) switches.push_back(run.recorder.times[i]);
+  }
+  const std::vector<double> expected = reference_contact_switches(2.0);
+  ASSERT_EQ(switches.size(), expected.size());  // lift-off, touch-down, lift-off
+  ASSERT_GE(expected.size(), 3u);
+  // Each switch shows on the first 1 ms output row after it.
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(switches[i], expected[i], 1e-3);
+  EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // it landed
   for (double f : force) EXPECT_GE(f, 0.0);  // never pulling on the road
 }
 

@@ -47,7 +47,7 @@ class Tyre final : public ContactComponent<Tyre> {
     steer_ = b.signal_input("steer", "steer angle [rad]", true);
     force_x_ = b.observable("fx", "N", "longitudinal force on the body (body axes)");
     force_y_ = b.observable("fy", "N", "lateral force on the body (body axes)");
-    load_ = b.observable("force", "N", "tyre load (vertical)");
+    load_ = contact_.declare_load(b);
     load_change_ = b.observable("load_change", "N", "tyre load minus the static load");
     energy_ = b.observable("energy", "J", "energy in the tyre's radial spring");
     slip_ratio_ = b.observable("slip_ratio", "1", "longitudinal slip kappa");

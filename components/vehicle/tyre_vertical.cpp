@@ -14,11 +14,12 @@ class TyreVertical final : public ContactComponent<TyreVertical> {
       "  compression d = d0 + z_road - x_hub,  dx_hub/dt = v_hub\n"
       "  in contact: F = k d - c v_hub (F >= 0, pushes the hub up); airborne: F = 0\n"
       "  damping on the hub velocity only (the road may step); d0 is set by the static-\n"
-      "  equilibrium solve; lift-off (F falls to 0) and touch-down (d rises to 0) are events\n"
+      "  equilibrium solve; in contact while min(k d, k d - c v_hub) > 0: lift-off and\n"
+      "  touch-down are the events of that one function\n"
       "  load_change = F - F(t0): the dynamic tyre load";
 
   explicit TyreVertical(Builder& b) : ContactComponent(b) {
-    force_ = b.observable("force", "N", "tyre load (vertical force on the hub)");
+    force_ = contact_.declare_load(b);
     load_change_ = b.observable("load_change", "N", "tyre load minus the static load");
     energy_ = b.observable("energy", "J", "energy in the tyre's radial spring");
     compression_ = b.observable("compression", "m", "tyre compression");

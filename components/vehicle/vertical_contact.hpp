@@ -1,8 +1,13 @@
 // The vertical contact of a tyre with the road, shared by the tyre components.
 //   compression d = d0 + z_road - x_hub,   dx_hub/dt = v_hub
 //   in contact: F = k d - c v_hub (pushes the hub up, F >= 0);  airborne: F = 0
+//   contact holds while g = min(k d, k d - c v_hub) > 0: the tyre is compressed and
+//   its spring and damper together still push
 // d0, the static compression, is free at rest (the static-equilibrium solve sets it);
-// lift-off (F falls to 0) and touch-down (d rises to 0) are events.
+// lift-off (g falls to 0) and touch-down (g rises to 0) are events of the one function g,
+// so a tyre that leaves the road while still compressed (its damper pulling it off)
+// touches down again as soon as it pushes, and a road that steps away or up under a
+// tyre switches it at the step.
 #pragma once
 
 #include <algorithm>
@@ -30,6 +35,16 @@ class VerticalContact {
     b.zero_crossing("contact");
   }
 
+  // The observable "force" (the tyre load) and its physical range: a tyre cannot pull its
+  // wheel down, so a negative load means a lift-off was missed. The tolerance, the load of
+  // 1 um of compression, is far above what locating the lift-off event leaves.
+  ObservableId declare_load(Builder& b) const {
+    const ObservableId load = b.observable("force", "N", "tyre load (vertical force on the hub)");
+    b.range(load, Bounds::non_negative(), stiffness_ * 1e-6,
+            "a tyre cannot pull its wheel down: a negative load is a missed lift-off");
+    return load;
+  }
+
   template <class S>
   S compression(const Equations<S>& x) const {
     return x.value(static_compression_) + x.signal(road_) - x.value(hub_position_);
@@ -55,8 +70,9 @@ class VerticalContact {
   // A tyre that starts above the road starts airborne.
   void initialize_modes(const LocalState& x, Modes& modes) const {
     const double load = stiffness_ * compression(x) - damping_ * x.across(hub_);
-    modes.set(contact_, load > 0.0 ? 1.0 : 0.0);
-    modes.set(start_load_, std::max(0.0, load));
+    const bool in_contact = contact_function(x) > 0.0;
+    modes.set(contact_, in_contact ? 1.0 : 0.0);
+    modes.set(start_load_, in_contact ? load : 0.0);
   }
 
   // Energy stored in the tyre's spring: k d^2 / 2 while in contact.
@@ -66,18 +82,22 @@ class VerticalContact {
     return x.mode(contact_) > 0.5 ? 0.5 * stiffness_ * d * d : S(0.0);
   }
 
+  // In contact: -g (rises when the tyre stops pushing); airborne: g (rises when it pushes).
   void zero_crossings(const LocalState& x, std::span<double> g) const {
-    const double d = compression(x);
-    g[0] = x.mode(contact_) > 0.5 ? stiffness_ * d - damping_ * x.across(hub_) : d;
+    g[0] = x.mode(contact_) > 0.5 ? -contact_function(x) : contact_function(x);
   }
 
   void on_zero_crossing(int direction, const LocalState& x, Modes& modes) const {
-    const bool in_contact = x.mode(contact_) > 0.5;
-    if (in_contact && direction < 0) modes.set(contact_, 0.0);
-    if (!in_contact && direction > 0) modes.set(contact_, 1.0);
+    if (direction > 0) modes.set(contact_, x.mode(contact_) > 0.5 ? 0.0 : 1.0);
   }
 
  private:
+  // min(k d, k d - c v_hub): positive exactly when the tyre is compressed and pushes.
+  double contact_function(const LocalState& x) const {
+    const double spring = stiffness_ * compression(x);
+    return std::min(spring, spring - damping_ * x.across(hub_));
+  }
+
   double stiffness_ = 0.0, damping_ = 0.0;
   PortId hub_, road_;
   VarId hub_position_, static_compression_;
