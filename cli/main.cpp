@@ -84,6 +84,7 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
       throw CLI::ValidationError("--metrics-from", error.what());
     }
   }
+  hpsim::check_metrics_window(from, model.settings.t_end, "--metrics-from");
   hpsim::CsvRecorder recorder(output_path, model.outputs);
   hpsim::MetricsRecorder statistics(model.outputs.size(), from, &recorder);
   const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, statistics);

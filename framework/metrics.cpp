@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace hpsim {
 
@@ -17,6 +18,15 @@ void OutputStatistics::add(double value) {
 
 double OutputStatistics::rms() const {
   return count ? std::sqrt(sum_of_squares / static_cast<double>(count)) : 0.0;
+}
+
+void check_metrics_window(double from, double t_end, const std::string& what) {
+  if (from > t_end) {
+    throw std::invalid_argument(
+        fmt::format("{} {:g} s is later than the end of the run (t_end = {:g} s): no output "
+                    "would fall in the metrics window",
+                    what, from, t_end));
+  }
 }
 
 void MetricsRecorder::record(double t, std::span<const double> values) {

@@ -24,8 +24,13 @@ struct OutputStatistics {
   double peak_to_peak() const { return count ? maximum - minimum : 0.0; }
 };
 
+// Throws std::invalid_argument, naming both times and `what` gave the start (e.g.
+// "--metrics-from"), when a metrics window starting at `from` would hold no output of a
+// run that ends at `t_end`: its statistics would be RMS 0, min inf, max -inf.
+void check_metrics_window(double from, double t_end, const std::string& what);
+
 // Passes every record on to `next` (if any) and keeps statistics of the records at
-// t >= from.
+// t >= from (check_metrics_window first).
 class MetricsRecorder final : public OutputSink {
  public:
   MetricsRecorder(std::size_t outputs, double from, OutputSink* next)

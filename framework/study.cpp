@@ -12,6 +12,7 @@
 
 #include "framework/comfort.hpp"
 #include "framework/damper_loop.hpp"
+#include "framework/metrics.hpp"
 #include "framework/netlist.hpp"
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
@@ -124,6 +125,29 @@ int column_of(const Model& model, const std::string& name) {
       fmt::format("the model records no output '{}' (outputs: {})", name, known));
 }
 
+bool is_weighted(const std::string& statistic) {
+  return statistic == "wk_rms" || statistic == "wd_rms" || statistic == "wk_vdv" ||
+         statistic == "wd_vdv";
+}
+
+Weighting weighting_of(const std::string& statistic) {
+  return statistic[1] == 'k' ? Weighting::kWk : Weighting::kWd;
+}
+
+// What can be known to fail before the run: a window after its end, an output interval
+// too coarse for a weighting.
+void check_metrics_before_run(const Study& study, const Model& model) {
+  check_metrics_window(study.metrics_from, model.settings.t_end, "metrics_from");
+  for (const MetricSpec& metric : study.metrics) {
+    if (!is_weighted(metric.statistic)) continue;
+    try {
+      check_weighting_interval(weighting_of(metric.statistic), model.settings.output_interval);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(fmt::format("metric '{}': {}", metric.name, error.what()));
+    }
+  }
+}
+
 double compute(const MetricSpec& metric, const Model& model, const MemoryRecorder& recorder,
                double from) {
   std::vector<double> times, values;
@@ -154,9 +178,13 @@ double compute(const MetricSpec& metric, const Model& model, const MemoryRecorde
     return *value;
   }
   const double dt = time_step(times);
-  if (stat == "wk_rms" || stat == "wd_rms" || stat == "wk_vdv" || stat == "wd_vdv") {
-    const std::vector<double> weighted =
-        apply_weighting(stat[1] == 'k' ? Weighting::kWk : Weighting::kWd, values, dt);
+  if (is_weighted(stat)) {
+    // With one sample there is no interval to weight at.
+    if (values.size() < 2) {
+      throw std::runtime_error(
+          fmt::format("{} needs at least two samples after metrics_from", stat));
+    }
+    const std::vector<double> weighted = apply_weighting(weighting_of(stat), values, dt);
     if (stat.ends_with("vdv")) return vibration_dose_value(weighted, dt);
     double sum = 0.0;
     for (double v : weighted) sum += v * v;
@@ -394,6 +422,7 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     options.t_end = study.t_end;
     if (study.max_wall > 0.0) options.max_wall = study.max_wall;
     const Model model = load_model(study.model_path(study.variants[study_case.variant]), options);
+    check_metrics_before_run(study, model);
     System system(model);
     CsvRecorder csv((std::filesystem::path(folder) / "result.csv").string(), model.outputs);
     struct Both final : OutputSink {
