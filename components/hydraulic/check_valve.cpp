@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <numbers>
 
 #include "components/common/smooth.hpp"
@@ -32,8 +34,15 @@ class CheckValve final : public ComponentBase<CheckValve> {
                          "width over which the corners of the law are rounded");
     hysteresis_ = b.real("hysteresis", "Pa", 0.0, Bounds::non_negative(),
                          "closing pressure below cracking (0: no hysteresis, no events)");
-    b.require(hysteresis_ <= cracking_ || cracking_ == 0.0, "hysteresis",
-              "hysteresis must not exceed the cracking pressure");
+    // Open, the valve passes flow down to dp = cracking - hysteresis: below 0 that is flow
+    // from a to b against the pressure (and the orifice law's sqrt of a negative dp).
+    b.require(hysteresis_ == 0.0 || cracking_ > 0.0, "hysteresis",
+              "hysteresis > 0 needs a cracking_pressure > 0 (it closes the valve at "
+              "cracking_pressure - hysteresis, which must not be below dp = 0)");
+    b.require(hysteresis_ <= cracking_, "hysteresis",
+              fmt::format("hysteresis ({:g} Pa) must not exceed cracking_pressure ({:g} Pa): the "
+                          "open valve would pass flow from a to b down to dp = {:g} Pa < 0",
+                          hysteresis_, cracking_, cracking_ - hysteresis_));
     if (gradient_law_) {
       gradient_ = b.real("gradient", "m^3/s/Pa", std::nullopt, Bounds::positive(),
                          "flow gradient above cracking, e.g. 1 L/min/bar");
