@@ -3,11 +3,13 @@
 #include "solvers/qp.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hpsim {
@@ -100,13 +102,45 @@ struct Dimensions {
   Eigen::Index rows = 0;
 };
 
-// Everything except definiteness, which needs the factorization.
-Dimensions validate_problem(const char* caller, const QpProblem& problem) {
-  const Eigen::MatrixXd& hessian = problem.hessian;
+void require_square(const char* caller, const Eigen::MatrixXd& hessian) {
   if (hessian.rows() == 0 || hessian.rows() != hessian.cols()) {
     reject(caller,
            "QpProblem.hessian is " + shape(hessian) + ", expected a non-empty square matrix");
   }
+}
+
+void require_symmetric(const char* caller, const Eigen::MatrixXd& hessian) {
+  const double largest = hessian.cwiseAbs().maxCoeff();
+  const double asymmetry = (hessian - hessian.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > kSymmetryTolerance * largest) {
+    reject(caller, "QpProblem.hessian is not symmetric (largest |H - H'| entry " +
+                       number(asymmetry) + " against largest |H| entry " + number(largest) + ")");
+  }
+}
+
+std::atomic<std::uint64_t> factorization_count{0};
+
+// The Cholesky factor of a square, finite, symmetric hessian, or a rejection if it is not
+// (numerically) positive definite.
+Eigen::LLT<Eigen::MatrixXd> factor_hessian(const char* caller, const Eigen::MatrixXd& hessian) {
+  factorization_count.fetch_add(1, std::memory_order_relaxed);
+  Eigen::LLT<Eigen::MatrixXd> cholesky(hessian);
+  const double largest_diagonal = hessian.diagonal().maxCoeff();
+  const double smallest_pivot = cholesky.matrixLLT().diagonal().minCoeff();
+  if (cholesky.info() != Eigen::Success || !(largest_diagonal > 0.0) ||
+      !(smallest_pivot * smallest_pivot > kDefinitenessTolerance * largest_diagonal)) {
+    reject(caller,
+           "QpProblem.hessian is not positive definite (Cholesky factorization failed or has "
+           "a pivot near zero), expected a strictly convex objective");
+  }
+  return cholesky;
+}
+
+// Everything except definiteness, which needs the factorization; `hessian` is the one the
+// problem is solved with.
+Dimensions validate_problem(const char* caller, const QpProblem& problem,
+                            const Eigen::MatrixXd& hessian) {
+  require_square(caller, hessian);
   const Eigen::Index n = hessian.rows();
   require_size(caller, "gradient", problem.gradient, n, "the size of hessian");
   const Eigen::MatrixXd& constraints = problem.constraints;
@@ -129,12 +163,7 @@ Dimensions validate_problem(const char* caller, const QpProblem& problem) {
   require_bounds(caller, "lower", problem.lower, "upper", problem.upper);
   require_bounds(caller, "variable_lower", problem.variable_lower, "variable_upper",
                  problem.variable_upper);
-  const double largest = hessian.cwiseAbs().maxCoeff();
-  const double asymmetry = (hessian - hessian.transpose()).cwiseAbs().maxCoeff();
-  if (asymmetry > kSymmetryTolerance * largest) {
-    reject(caller, "QpProblem.hessian is not symmetric (largest |H - H'| entry " +
-                       number(asymmetry) + " against largest |H| entry " + number(largest) + ")");
-  }
+  require_symmetric(caller, hessian);
   return {n, m};
 }
 
@@ -192,11 +221,12 @@ void rotate_columns(Eigen::MatrixXd& matrix, Eigen::Index a, Eigen::Index b, dou
 // normal = +-a_k, so that all of them look alike to the method.
 class DualActiveSetSolver {
  public:
-  DualActiveSetSolver(const QpProblem& problem, const QpSettings& settings,
-                      const Eigen::LLT<Eigen::MatrixXd>& cholesky)
+  DualActiveSetSolver(const QpProblem& problem, const Eigen::MatrixXd& hessian,
+                      const QpSettings& settings, const Eigen::LLT<Eigen::MatrixXd>& cholesky)
       : problem_(problem),
+        hessian_(hessian),
         settings_(settings),
-        n_(problem.hessian.rows()),
+        n_(hessian.rows()),
         m_(problem.constraints.rows()),
         lower_(m_ + n_),
         upper_(m_ + n_),
@@ -449,7 +479,7 @@ class DualActiveSetSolver {
   // stationarity_residual_ (n, as -(H x + g - N u)) and active_residual_ (active count).
   void evaluate_active_residuals() {
     stationarity_residual_.noalias() = -problem_.gradient;
-    stationarity_residual_.noalias() -= problem_.hessian * x_;
+    stationarity_residual_.noalias() -= hessian_ * x_;
     for (Eigen::Index j = 0; j < active_count_; ++j) {
       const Eigen::Index side = active_[j];
       const Eigen::Index k = constraint_of(side);
@@ -577,6 +607,7 @@ class DualActiveSetSolver {
   }
 
   const QpProblem& problem_;
+  const Eigen::MatrixXd& hessian_;
   const QpSettings& settings_;
   const Eigen::Index n_;
   const Eigen::Index m_;
@@ -603,24 +634,39 @@ class DualActiveSetSolver {
 }  // namespace
 
 QpResult solve_qp(const QpProblem& problem, const QpSettings& settings) {
-  const Dimensions dimensions = validate_problem("solve_qp", problem);
+  const Dimensions dimensions = validate_problem("solve_qp", problem, problem.hessian);
   validate_settings(settings, dimensions);
-  const Eigen::LLT<Eigen::MatrixXd> cholesky(problem.hessian);
-  const double largest_diagonal = problem.hessian.diagonal().maxCoeff();
-  const double smallest_pivot = cholesky.matrixLLT().diagonal().minCoeff();
-  if (cholesky.info() != Eigen::Success || !(largest_diagonal > 0.0) ||
-      !(smallest_pivot * smallest_pivot > kDefinitenessTolerance * largest_diagonal)) {
-    reject("solve_qp",
-           "QpProblem.hessian is not positive definite (Cholesky factorization failed or has "
-           "a pivot near zero), expected a strictly convex objective");
-  }
-  DualActiveSetSolver solver(problem, settings, cholesky);
+  const Eigen::LLT<Eigen::MatrixXd> cholesky = factor_hessian("solve_qp", problem.hessian);
+  DualActiveSetSolver solver(problem, problem.hessian, settings, cholesky);
   return solver.solve();
+}
+
+QpHessian::QpHessian(Eigen::MatrixXd hessian) : matrix_(std::move(hessian)) {
+  const char* caller = "QpHessian";
+  require_square(caller, matrix_);
+  require_finite(caller, "hessian", matrix_);
+  require_symmetric(caller, matrix_);
+  factor_ = factor_hessian(caller, matrix_);
+}
+
+QpResult solve_qp(const QpProblem& problem, const QpHessian& hessian, const QpSettings& settings) {
+  if (problem.hessian.size() != 0) {
+    reject("solve_qp", "QpProblem.hessian is " + shape(problem.hessian) +
+                           ", expected it empty when the hessian is given as a QpHessian");
+  }
+  const Dimensions dimensions = validate_problem("solve_qp", problem, hessian.matrix());
+  validate_settings(settings, dimensions);
+  DualActiveSetSolver solver(problem, hessian.matrix(), settings, hessian.factor());
+  return solver.solve();
+}
+
+std::uint64_t qp_hessian_factorizations() {
+  return factorization_count.load(std::memory_order_relaxed);
 }
 
 KktResidual kkt_residual(const QpProblem& problem, const QpResult& result) {
   const char* caller = "kkt_residual";
-  const Dimensions dimensions = validate_problem(caller, problem);
+  const Dimensions dimensions = validate_problem(caller, problem, problem.hessian);
   const Eigen::Index n = dimensions.variables;
   const Eigen::Index m = dimensions.rows;
   if (result.x.size() != n) {

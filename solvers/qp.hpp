@@ -37,6 +37,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <optional>
 
 namespace hpsim {
@@ -91,6 +92,31 @@ struct QpResult {
 // lower > upper, a lower bound of +inf or an upper bound of -inf, a hessian that is not
 // symmetric or not (numerically) positive definite, and invalid settings.
 QpResult solve_qp(const QpProblem& problem, const QpSettings& settings = {});
+
+// A hessian checked and Cholesky-factored once, for a sequence of problems that share it
+// (an MPC with constant weights): the factorization is the n^3/3 part of a solve that the
+// overload of solve_qp below then skips.
+class QpHessian {
+ public:
+  // Throws std::invalid_argument as solve_qp does for a hessian that is not a non-empty,
+  // finite, symmetric, positive definite matrix.
+  explicit QpHessian(Eigen::MatrixXd hessian);
+  const Eigen::MatrixXd& matrix() const { return matrix_; }
+  const Eigen::LLT<Eigen::MatrixXd>& factor() const { return factor_; }
+
+ private:
+  Eigen::MatrixXd matrix_;
+  Eigen::LLT<Eigen::MatrixXd> factor_;
+};
+
+// The same solve with the hessian given factored; problem.hessian must then be empty (it
+// would be a second, possibly different, hessian).
+QpResult solve_qp(const QpProblem& problem, const QpHessian& hessian,
+                  const QpSettings& settings = {});
+
+// Hessians Cholesky-factored so far in this process, by solve_qp without a QpHessian (one
+// per call) and by QpHessian: lets a caller's tests check that it reuses its factor.
+std::uint64_t qp_hessian_factorizations();
 
 // How far `result` is from satisfying the KKT conditions above, each as a max-norm in the
 // units of the problem (no scaling): |H x + g + G' y + w|, the largest bound violation, the
