@@ -2,7 +2,10 @@
 // the assembled sparse Jacobian of whole models against differences of the residual.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -106,12 +109,19 @@ const std::map<std::string, std::vector<Variant>>& variants() {
   return table;
 }
 
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+// A type counts as checked once one of its variants had a Jacobian with a non-zero entry to
+// compare: an empty or all-zero one would pass any comparison.
 TEST(ComponentJacobian, EveryRegisteredTypeMatchesFiniteDifferences) {
-  int checked = 0;
-  int types = 0;
+  std::set<std::string> registered, checked;
   for (const ComponentType* type : Registry::instance().all()) {
     if (type->origin != "built-in") continue;
-    ++types;
+    registered.insert(type->name);
     std::vector<Variant> variant_list = {Variant{}};
     if (auto found = variants().find(type->name); found != variants().end()) {
       variant_list = found->second;
@@ -122,15 +132,25 @@ TEST(ComponentJacobian, EveryRegisteredTypeMatchesFiniteDifferences) {
         harness.randomize(seed, variant.spread);
         harness.time = 0.37 * seed;
         for (double& mode : harness.modes) mode = seed % 2;
+        const Eigen::MatrixXd differences = harness.finite_difference_jacobian(1.0);
         EXPECT_LT(harness.jacobian_error(), 1e-5)
             << type->name << " seed " << seed << "\nexact:\n"
             << harness.jacobian(1.0) << "\nfinite differences:\n"
-            << harness.finite_difference_jacobian(1.0);
+            << differences;
+        if (differences.size() > 0 && differences.cwiseAbs().maxCoeff() > 0.0) {
+          checked.insert(type->name);
+        }
       }
-      ++checked;
     }
   }
-  EXPECT_GE(checked, types);
+  std::vector<std::string> unchecked, unknown;
+  std::set_difference(registered.begin(), registered.end(), checked.begin(), checked.end(),
+                      std::back_inserter(unchecked));
+  EXPECT_TRUE(unchecked.empty()) << "no Jacobian entry compared for: " << joined(unchecked);
+  for (const auto& [name, list] : variants()) {
+    if (!registered.contains(name)) unknown.push_back(name);
+  }
+  EXPECT_TRUE(unknown.empty()) << "variants for types that are not registered: " << joined(unknown);
 }
 
 TEST(ComponentJacobian, DetectsAWrongDerivative) {
