@@ -1,7 +1,7 @@
 // ISO 2631-1 frequency weightings (Wk vertical, Wd horizontal) and the metrics of a
 // sampled signal that studies report.
 //
-// The weightings are ISO 2631-1:1997 Annex A (Table A.2 for the parameters):
+// The weightings are those of ISO 2631-1:1997 Annex A (their mathematical definition):
 // W(s) = Hh(s) Hl(s) Ht(s) Hs(s):
 //   Hh = s^2 / (s^2 + w1 s / Q1 + w1^2)                    high pass, f1 = 0.4 Hz
 //   Hl = w2^2 / (s^2 + w2 s / Q2 + w2^2)                   low pass, f2 = 100 Hz
