@@ -6,11 +6,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
+#include "framework/interruption.hpp"
+#include "framework/output_file.hpp"
 #include "framework/study.hpp"
 #include "solvers/simulator.hpp"
 
@@ -60,6 +64,12 @@ class Progress {
                                prefix, done_, total_, name, seconds, failed_, eta);
     }
   }
+  // A line of its own, above the progress bar.
+  void note(const std::string& text) {
+    std::lock_guard lock(mutex_);
+    if (terminal_) std::cerr << "\r\033[K";
+    std::cerr << (rank_ > 0 ? fmt::format("rank {}: ", rank_) : "") << text << "\n";
+  }
   std::size_t failed() const { return failed_; }
 
  private:
@@ -70,6 +80,31 @@ class Progress {
   bool terminal_;
   Clock::time_point start_ = Clock::now();
 };
+
+// One case of a worker: kept (--resume) or run, and reported.
+void process_case(const Study& study, const StudyCase& study_case, const std::string& directory,
+                  bool resume, Progress& progress, std::atomic<int>& resumed) {
+  const auto start = std::chrono::steady_clock::now();
+  // What a killed run left half-written is never a result; the case runs again.
+  remove_output_temporaries(case_folder(directory, study_case));
+  if (resume) {
+    // A case whose metrics are complete is kept; a failed or damaged one runs again.
+    const std::optional<CaseResult> previous = read_case(study, study_case, directory);
+    if (previous && previous->ok) {
+      ++resumed;
+      progress.finished(study_case.name, true, "", 0.0);
+      return;
+    }
+    if (previous && previous->damaged) {
+      progress.note(fmt::format("case {}: damaged result ({}); running it again", study_case.name,
+                                previous->error));
+    }
+  }
+  const CaseResult result = run_case(study, study_case, directory);
+  progress.finished(
+      study_case.name, result.ok, result.error,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
 
 }  // namespace
 
@@ -89,10 +124,16 @@ int run_batch(const BatchOptions& options) {
   }
 #endif
   Study study = load_study(options.study);
+  throw_if_interrupted("while loading the study");
   if (options.max_wall > 0.0) study.max_wall = options.max_wall;
   const std::vector<StudyCase> all = study.cases();
   const std::string directory =
       options.output_directory.empty() ? study.name + "_results" : options.output_directory;
+  // Before any case runs: a results folder that is a file or read-only fails once, here,
+  // not in every case.
+  create_output_folder((std::filesystem::path(directory) / "cases").string());
+  // Workers load models in parallel; plugins are loaded here, once.
+  load_variant_plugins(study);
   // This process's share: every size-th case (rank or shard), in study order.
   const int share_count = options.shard_count > 0 ? options.shard_count : ranks.size;
   const int share_index = options.shard_count > 0 ? options.shard_index - 1 : ranks.rank;
@@ -112,30 +153,30 @@ int run_batch(const BatchOptions& options) {
   std::mutex interruption_mutex;
   auto worker = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
-      const auto start = std::chrono::steady_clock::now();
-      // --resume: a case whose metrics are complete is kept; a failed one runs again.
-      if (options.resume) {
-        if (const auto previous = read_case(study, *mine[i], directory); previous && previous->ok) {
-          ++resumed;
-          progress.finished(mine[i]->name, true, "", 0.0);
-          continue;
-        }
-      }
       try {
-        const CaseResult result = run_case(study, *mine[i], directory);
-        progress.finished(
-            mine[i]->name, result.ok, result.error,
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        throw_if_interrupted("between cases");
+        process_case(study, *mine[i], directory, options.resume, progress, resumed);
       } catch (const InterruptedError&) {
         const std::lock_guard<std::mutex> lock(interruption_mutex);
         if (!interruption) interruption = std::current_exception();
         next = mine.size();  // start no further case
+      } catch (const std::exception& error) {
+        // Not the model's failure (a stale file that cannot be removed, no memory): still
+        // this case's, and the others go on.
+        progress.finished(mine[i]->name, false, error.what(), 0.0);
       }
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t)
-    threads.emplace_back(worker);
+  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t) {
+    try {
+      threads.emplace_back(worker);
+    } catch (const std::system_error&) {
+      // The system gives no more threads: the ones started do all the cases.
+      if (threads.empty()) throw;
+      break;
+    }
+  }
   for (std::thread& thread : threads) thread.join();
   // Interrupted: the finished cases stay (`--resume` keeps them), no summary is written.
   if (interruption) std::rethrow_exception(interruption);
@@ -156,10 +197,20 @@ int run_batch(const BatchOptions& options) {
         "`hpsim merge {} DIR...`\n",
         options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
   } else if (ranks.rank == 0) {
-    const int missing = write_summary(study, {directory}, directory);
-    std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",
-                             study.name, all.size(), missing, directory, directory);
-    status = missing == 0 ? 0 : 1;
+    // Caught here: under MPI the other ranks wait for this one's status.
+    try {
+      remove_output_temporaries(directory);
+      const int missing = write_summary(study, {directory}, directory);
+      std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",
+                               study.name, all.size(), missing, directory, directory);
+      status = missing == 0 ? 0 : 1;
+    } catch (const InterruptedError& error) {
+      std::cerr << "hpsim: " << error.what() << "; no summary was written\n";
+      status = 128 + interruption_signal();
+    } catch (const std::exception& error) {
+      std::cerr << "hpsim: error: " << error.what() << "\n";
+      status = 1;
+    }
   }
 #ifdef HPSIM_WITH_MPI
   if (mpi) {
@@ -173,7 +224,13 @@ int run_batch(const BatchOptions& options) {
 int run_merge(const std::string& study_path, const std::vector<std::string>& directories,
               const std::string& output_directory) {
   const Study study = load_study(study_path);
-  const int missing = write_summary(study, directories, output_directory);
+  throw_if_interrupted("while loading the study");
+  create_output_folder(output_directory);
+  std::vector<std::string> damaged;
+  const int missing = write_summary(study, directories, output_directory, &damaged);
+  for (const std::string& error : damaged) {
+    std::cerr << fmt::format("hpsim: damaged result, listed as missing: {}\n", error);
+  }
   std::cout << fmt::format("{}: {} cases, {} missing or failed -> {}/summary.md\n", study.name,
                            study.cases().size(), missing, output_directory);
   return missing == 0 ? 0 : 1;

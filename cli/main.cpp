@@ -4,11 +4,15 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 #include "cli/batch.hpp"
 #include "framework/csv_table.hpp"
@@ -42,6 +46,49 @@ std::vector<std::pair<std::string, std::string>> parse_overrides(
     overrides.emplace_back(setting.substr(0, equals), setting.substr(equals + 1));
   }
   return overrides;
+}
+
+// The whole number `text` is, strictly: nothing before or after it ("2x", "1.5", " 2").
+std::optional<int> whole_number(std::string_view text) {
+  int value = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || stop != end) return std::nullopt;
+  return value;
+}
+
+// An integer option read strictly and range-checked, with an error in plain words (CLI11
+// takes "2x" as 2 and words a range as "Value 0 not in range 0.000000 to 1.797e308").
+CLI::Option* add_whole_number_option(CLI::App* command, const std::string& flags, int& target,
+                                     int lowest, int highest, const std::string& description) {
+  const std::string name = flags.substr(0, flags.find(','));
+  const auto set = [&target, name, lowest, highest](const std::string& text) {
+    const std::optional<int> value = whole_number(text);
+    if (!value || *value < lowest || *value > highest) {
+      const std::string range = highest == INT_MAX ? fmt::format("≥ {}", lowest)
+                                                   : fmt::format("from {} to {}", lowest, highest);
+      throw CLI::ValidationError(
+          fmt::format("{} must be a whole number {} (got '{}')", name, range, text));
+    }
+    target = *value;
+  };
+  return command->add_option_function<std::string>(flags, set, description)->type_name("INT");
+}
+
+// --shard k/N: whole numbers with 1 <= k <= N.
+void parse_shard(const std::string& text, hpsim::cli::BatchOptions& options) {
+  const std::string_view whole(text);
+  const std::size_t slash = whole.find('/');
+  // 0 for a part that is no whole number: refused below like any k < 1.
+  const int index = whole_number(whole.substr(0, slash)).value_or(0);
+  const int count =
+      slash == std::string_view::npos ? 0 : whole_number(whole.substr(slash + 1)).value_or(0);
+  if (index < 1 || index > count) {
+    throw CLI::ValidationError(
+        fmt::format("--shard must be k/N with whole numbers 1 ≤ k ≤ N, e.g. 2/8 (got '{}')", text));
+  }
+  options.shard_index = index;
+  options.shard_count = count;
 }
 
 // "30 s" -> seconds, for the --max-wall options.
@@ -92,11 +139,13 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {
     std::cout << fmt::format(
-        "{}: t = {:g} .. {:g} s, {} rows x {} outputs -> {} (units: {})\n"
+        "{}: t = {:g} .. {:g} s, {} rows x {} outputs -> {} ({})\n"
         "  {} unknowns, {} nonzeros ({}), {} steps, {} residuals, {} Jacobians, {} events, "
         "{} sample hits, {:.3f} s wall\n",
         model.name, model.settings.t_start, model.settings.t_end, recorder.rows(),
-        model.outputs.size(), output_path, hpsim::CsvRecorder::units_path(output_path),
+        model.outputs.size(), output_path,
+        recorder.writes_units() ? "units: " + hpsim::CsvRecorder::units_path(output_path)
+                                : std::string("no units file beside a device or FIFO"),
         stats.unknowns, stats.nonzeros, stats.linear_solver, stats.steps,
         stats.residual_evaluations, stats.jacobian_evaluations, stats.zero_crossing_events,
         stats.sample_hits, seconds);
@@ -456,8 +505,10 @@ int main(int argc, char** argv) {
   batch->add_option("study", batch_options.study, "study file (.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  batch->add_option("-j,--jobs", batch_options.jobs, "cases at a time (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  // Past this many threads a batch only competes with itself.
+  const int max_jobs = 1024;
+  add_whole_number_option(batch, "-j,--jobs", batch_options.jobs, 1, max_jobs,
+                          "cases at a time (default: all cores)");
   batch->add_option("-o,--output", batch_options.output_directory,
                     "results folder (default: <study>_results)");
   batch->add_option("--shard", shard, "run only shard k of N (k/N), for job arrays; then `merge`");
@@ -505,11 +556,17 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   identify->add_option("--input", identify_options.input, "column of the input u")->required();
   identify->add_option("--output", identify_options.output, "column of the output y")->required();
-  identify->add_option("--na", identify_options.na,
-                       "ARX order of y (0: chosen by validation fit up to --max-order)");
-  identify->add_option("--nb", identify_options.nb, "number of input coefficients (default na)");
-  identify->add_option("--delay", identify_options.delay, "input delay [samples]");
-  identify->add_option("--max-order", identify_options.max_order, "largest order tried");
+  // Orders past these are no model of a run's CSV, and their sums would overflow an int.
+  const int max_order = 1000, max_delay = 1000000;
+  add_whole_number_option(identify, "--na", identify_options.na, 0, max_order,
+                          "ARX order of y (0, the default: chosen by validation fit up to "
+                          "--max-order)");
+  add_whole_number_option(identify, "--nb", identify_options.nb, 0, max_order,
+                          "number of input coefficients (0, the default: na)");
+  add_whole_number_option(identify, "--delay", identify_options.delay, 0, max_delay,
+                          "input delay [samples] (default 1)");
+  add_whole_number_option(identify, "--max-order", identify_options.max_order, 1, max_order,
+                          "largest order tried (default 8)");
   identify
       ->add_option("--noise", identify_options.noise,
                    "output_error (fit the simulated output) or equation_error (plain ARX)")
@@ -546,6 +603,7 @@ int main(int argc, char** argv) {
     if (describe->parsed() && !all && type_name.empty()) {
       throw CLI::RequiredError("describe: give a TYPE or --all");
     }
+    if (batch->parsed() && !shard.empty()) parse_shard(shard, batch_options);
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
   }
@@ -558,21 +616,6 @@ int main(int argc, char** argv) {
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
-      if (!shard.empty()) {
-        const std::size_t slash = shard.find('/');
-        try {
-          batch_options.shard_index = std::stoi(shard.substr(0, slash));
-          batch_options.shard_count = std::stoi(shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          batch_options.shard_count = 0;
-        }
-        if (slash == std::string::npos || batch_options.shard_count < 1 ||
-            batch_options.shard_index < 1 ||
-            batch_options.shard_index > batch_options.shard_count) {
-          throw CLI::ValidationError("--shard",
-                                     fmt::format("'{}' is not k/N with 1 <= k <= N", shard));
-        }
-      }
       if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
       return hpsim::cli::run_batch(batch_options);
     }

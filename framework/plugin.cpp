@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <mutex>
 
 #include "framework/registry.hpp"
 
@@ -15,13 +16,28 @@ std::map<std::string, std::vector<std::string>>& loaded_plugins() {
   static std::map<std::string, std::vector<std::string>> plugins;
   return plugins;
 }
+
+// One load at a time: the registry holds back one plugin's registrations at a time, and
+// a library that is being opened by another thread would look already loaded (dlopen
+// runs its registrations only once) but register nothing.
+std::mutex& loader_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 }  // namespace
 
 std::vector<std::string> load_plugin(const std::string& path) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) {
     throw PluginError(fmt::format("plugin '{}': no such file", path));
   }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw PluginError(
+        fmt::format("plugin '{}' is {}; a plugin must be a shared library file (.so)", path,
+                    std::filesystem::is_directory(status) ? "a folder" : "not a regular file"));
+  }
+  const std::lock_guard lock(loader_mutex());
   const std::string canonical = std::filesystem::canonical(path, error).string();
   if (auto found = loaded_plugins().find(canonical); found != loaded_plugins().end()) {
     return found->second;

@@ -1,42 +1,44 @@
 // Writes a model's outputs to CSV, atomically: rows go to a temporary file that is
 // renamed over the target only when the run completes, so a failed or interrupted
-// run leaves no partial result.
+// run leaves no partial result (framework/output_file.hpp).
 //
 // OUT.csv: header "time,<output names...>", one row per output time, values in SI.
-// OUT.units.csv: "name,unit" for time and every output (the units sidecar).
+// OUT.units.csv: "name,unit" for time and every output (the units sidecar). Not written
+// when OUT is a character device or FIFO: a sidecar beside /dev/null would be a file in /dev.
 #pragma once
 
-#include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "framework/model.hpp"
+#include "framework/output_file.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim {
 
 class CsvRecorder final : public OutputSink {
  public:
+  // Throws OutputError when `path` cannot be written (nothing is left behind then).
   CsvRecorder(const std::string& path, const std::vector<Output>& outputs);
-  ~CsvRecorder() override;  // removes the temporary file unless commit() ran
   CsvRecorder(const CsvRecorder&) = delete;
   CsvRecorder& operator=(const CsvRecorder&) = delete;
 
   void record(double t, std::span<const double> values) override;
-  // Flushes and renames the temporary files into place; throws on I/O failure.
+  // Writes out both files, then renames them into place; throws OutputError on I/O
+  // failure. Unless it succeeds, destruction removes the temporary files.
   void commit();
   std::size_t rows() const { return rows_; }
+  // False when the CSV goes to a character device or FIFO.
+  bool writes_units() const { return units_ != nullptr; }
 
   // "out.csv" -> "out.units.csv"
   static std::string units_path(const std::string& csv_path);
 
  private:
-  std::string path_;
-  std::string temporary_;
-  std::string units_temporary_;
-  std::FILE* file_ = nullptr;
+  OutputFile csv_;
+  std::unique_ptr<OutputFile> units_;
   std::size_t rows_ = 0;
-  bool committed_ = false;
 };
 
 // Keeps outputs in memory (tests, metrics).

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <shared_mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,8 @@ struct ComponentType {
   std::string origin;  // "built-in" or the plugin file that registered it
 };
 
+// Safe to use from several threads: batch workers look types up while another loads a
+// plugin. Types are never removed, so a pointer from find() or all() stays valid.
 class Registry {
  public:
   static Registry& instance();
@@ -28,15 +31,18 @@ class Registry {
   // All types sorted by name.
   std::vector<const ComponentType*> all() const;
   // The origin recorded for types added from now on.
-  void set_origin(std::string origin) { origin_ = std::move(origin); }
+  void set_origin(std::string origin);
 
   // While a plugin loads, its registrations are held back (a static initializer must
   // not throw) until end_plugin() accepts them all or none. Returns the problems found:
-  // malformed or duplicate names.
+  // malformed or duplicate names. One plugin at a time: load_plugin() serializes them.
   void begin_plugin(std::string origin);
   std::vector<std::string> end_plugin(bool accept);
 
  private:
+  const ComponentType* find_locked(std::string_view name) const;
+
+  mutable std::shared_mutex mutex_;
   std::vector<std::unique_ptr<ComponentType>> types_;
   std::vector<ComponentType> pending_;
   bool loading_plugin_ = false;

@@ -4,11 +4,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "framework/model.hpp"
+#include "framework/output_file.hpp"
 #include "framework/yaml_text.hpp"
 
 namespace hpsim {
@@ -98,14 +98,7 @@ void write_state_space(const StateSpaceModel& model, const std::string& path) {
     out << YAML::Key << "fit_percent" << YAML::Value << model.fit_percent;
   out << YAML::EndMap;
   // Written whole or not at all: a half-written model must not be read by a controller.
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream file(temporary);
-    file << out.c_str() << "\n";
-    if (!file) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(fmt::format("cannot write '{}'", path));
+  write_file_atomically(path, std::string(out.c_str()) + "\n");
 }
 
 namespace {

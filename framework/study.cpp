@@ -3,16 +3,24 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <unordered_set>
 
 #include "framework/comfort.hpp"
 #include "framework/damper_loop.hpp"
+#include "framework/interruption.hpp"
 #include "framework/netlist.hpp"
+#include "framework/output_file.hpp"
+#include "framework/plugin.hpp"
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
@@ -65,6 +73,19 @@ std::string required(const std::string& file, const YAML::Node& entry, const std
   return scalar(file, node, what);
 }
 
+// A folder-safe form of a parameter value: "20 ms" -> "20ms", "1/3" -> "1_3".
+std::string slug(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
+      out += c;
+    } else if (c != ' ') {
+      out += '_';
+    }
+  }
+  return out;
+}
+
 Overrides read_overrides(const std::string& file, const YAML::Node& node) {
   Overrides overrides;
   if (!node) return overrides;
@@ -87,26 +108,33 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const s
       fail(file, it->second,
            fmt::format("'{}' values must be a non-empty list", it->first.Scalar()));
     }
+    const std::string key = it->first.Scalar();
     std::vector<std::string> values;
+    // Each value names case folders: two that give the same folder name would overwrite
+    // each other's results. Folder name -> the first value giving it and where it is.
+    std::map<std::string, std::pair<std::string, SourceLocation>> folders;
     // A copy: `it->second` lives in a temporary that a range-for would outlive.
     const YAML::Node list = it->second;
-    for (const YAML::Node& value : list) values.push_back(scalar(file, value, "a value"));
-    lists.emplace_back(it->first.Scalar(), values);
+    for (const YAML::Node& node : list) {
+      const std::string value = scalar(file, node, "a value");
+      const auto [first, inserted] =
+          folders.emplace(slug(value), std::pair{value, located(file, node)});
+      if (!inserted && first->second.first == value) {
+        fail(file, node,
+             fmt::format("'{}' lists '{}' twice (first at {})", key, value,
+                         first->second.second.to_string()));
+      }
+      if (!inserted) {
+        fail(file, node,
+             fmt::format("'{}': the values '{}' (at {}) and '{}' give the same case folder "
+                         "name (only letters, digits, '.' and '-' are kept): make them differ",
+                         key, first->second.first, first->second.second.to_string(), value));
+      }
+      values.push_back(value);
+    }
+    lists.emplace_back(key, values);
   }
   return lists;
-}
-
-// A folder-safe form of a parameter value: "20 ms" -> "20ms", "1/3" -> "1_3".
-std::string slug(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
-      out += c;
-    } else if (c != ' ') {
-      out += '_';
-    }
-  }
-  return out;
 }
 
 double time_step(const std::vector<double>& times) {
@@ -184,30 +212,69 @@ std::string metric_unit(const MetricSpec& metric, const Model& model) {
   return model.outputs[column_of(model, metric.output)].unit;
 }
 
-std::string case_directory(const std::string& directory, const StudyCase& study_case) {
-  return (std::filesystem::path(directory) / "cases" / study_case.name).string();
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path);
-  }
-  std::filesystem::rename(temporary, path);
-}
-
 std::string format_value(double value) { return fmt::format("{:.10g}", value); }
 
 }  // namespace
 
+namespace {
+
+// The product, or std::nullopt when it does not fit in std::size_t.
+std::optional<std::size_t> product(const std::vector<std::size_t>& factors) {
+  std::size_t result = 1;
+  for (const std::size_t factor : factors) {
+    if (factor != 0 && result > std::numeric_limits<std::size_t>::max() / factor) {
+      return std::nullopt;
+    }
+    result *= factor;
+  }
+  return result;
+}
+
+std::vector<std::size_t> sweep_sizes(const Study& study) {
+  std::vector<std::size_t> sizes;
+  for (const auto& [name, values] : study.sweep) sizes.push_back(values.size());
+  return sizes;
+}
+
+std::size_t repeat_count(const Study& study) {
+  return study.repeats.first.empty() ? 1 : study.repeats.second.size();
+}
+
+// variants x points x repeats, std::nullopt when it does not fit in std::size_t.
+std::optional<std::size_t> count_cases(const Study& study) {
+  const std::optional<std::size_t> points = product(sweep_sizes(study));
+  if (!points) return std::nullopt;
+  return product({study.variants.size(), *points, repeat_count(study)});
+}
+
+[[noreturn]] void too_many_cases(const Study& study) {
+  throw std::length_error(
+      fmt::format("study '{}' has more than {} cases", study.name, Study::kMaxCases));
+}
+
+}  // namespace
+
+std::size_t Study::case_count() const {
+  const std::optional<std::size_t> count = count_cases(*this);
+  if (!count || *count > kMaxCases) too_many_cases(*this);
+  return *count;
+}
+
+int Study::points() const {
+  const std::optional<std::size_t> count = product(sweep_sizes(*this));
+  if (!count || *count > kMaxCases) too_many_cases(*this);
+  return static_cast<int>(*count);
+}
+
 std::vector<StudyCase> Study::cases() const {
   std::vector<StudyCase> result;
-  const int repeat_count = repeats.first.empty() ? 1 : static_cast<int>(repeats.second.size());
+  result.reserve(case_count());
+  const int point_count = points();
+  const int repeats_count = static_cast<int>(repeat_count(*this));
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    for (int point = 0; point < points(); ++point) {
-      for (int repeat = 0; repeat < repeat_count; ++repeat) {
+    for (int point = 0; point < point_count; ++point) {
+      throw_if_interrupted("while listing the study's cases");
+      for (int repeat = 0; repeat < repeats_count; ++repeat) {
         StudyCase study_case;
         study_case.variant = static_cast<int>(v);
         study_case.point = point;
@@ -230,12 +297,6 @@ std::vector<StudyCase> Study::cases() const {
     }
   }
   return result;
-}
-
-int Study::points() const {
-  int count = 1;
-  for (const auto& [name, values] : sweep) count *= static_cast<int>(values.size());
-  return count;
 }
 
 std::string Study::point_label(int point) const {
@@ -270,8 +331,80 @@ Study load_study_from_string(const std::string& text, const std::string& path) {
 }
 
 namespace {
+
+enum class NameUse { kColumn, kFolder };
+
+// Names end up in summary.csv and summary.md (a comma or quote would shift the columns, a
+// '|' the tables) and, for variants and the study, as folder names (a '/' or '..' would
+// write outside the results folder).
+void check_name(const std::string& file, const YAML::Node& node, const std::string& what,
+                const std::string& name, NameUse use) {
+  const bool control =
+      std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+  if (name.empty() || control || name.find_first_of(",\"|") != std::string::npos) {
+    fail(file, node,
+         fmt::format("{} '{}' must be a non-empty name without ',', '\"', '|' or control "
+                     "characters (it heads a column of the summary)",
+                     what, name));
+  }
+  if (use == NameUse::kFolder &&
+      (name == "." || name == ".." || name.find('/') != std::string::npos)) {
+    fail(file, node,
+         fmt::format("{} '{}' must be a single folder name, not a path: no '/', not '.' or "
+                     "'..' (it names the results folders)",
+                     what, name));
+  }
+}
+
+// Longest folder name most file systems take (NAME_MAX).
+constexpr std::size_t kMaxFolderName = 255;
+
+// Refuses studies too large to run, counted before any case is built, and cases that would
+// share a folder or have a name no file system takes.
+void check_cases(const std::string& path, const YAML::Node& root, const Study& study) {
+  const YAML::Node sweep = root["sweep"];
+  const YAML::Node at = sweep ? sweep : root["repeats"] ? root["repeats"] : root["variants"];
+  const std::optional<std::size_t> count = count_cases(study);
+  if (!count || *count > Study::kMaxCases) {
+    const std::vector<std::size_t> sizes = sweep_sizes(study);
+    const std::optional<std::size_t> points = product(sizes);
+    const auto counted = [](std::size_t count, const char* what) {
+      return fmt::format("{} {}{}", count, what, count == 1 ? "" : "s");
+    };
+    std::string factors = counted(study.variants.size(), "variant");
+    if (!sizes.empty()) {
+      factors +=
+          fmt::format(" x {} sweep points ({})",
+                      points ? std::to_string(*points) : "more than 2^64", fmt::join(sizes, " x "));
+    }
+    if (!study.repeats.first.empty()) factors += " x " + counted(repeat_count(study), "repeat");
+    fail(path, at,
+         fmt::format("the study has {} cases ({}); at most {} can run: split it into smaller "
+                     "studies",
+                     count ? std::to_string(*count) : "more than 2^64", factors, Study::kMaxCases));
+  }
+  std::unordered_set<std::string> folders;
+  for (const StudyCase& study_case : study.cases()) {
+    if (study_case.name.size() > kMaxFolderName) {
+      fail(path, at,
+           fmt::format("case folder name '{}' has {} characters, more than the {} a file "
+                       "system takes: use shorter variant names, parameter names or values",
+                       study_case.name, study_case.name.size(), kMaxFolderName));
+    }
+    if (!folders.insert(study_case.name).second) {
+      fail(path, at,
+           fmt::format("two cases would share the folder 'cases/{}' (folder names keep only "
+                       "letters, digits, '.' and '-' of the values): make the values differ",
+                       study_case.name));
+    }
+  }
+}
+
 Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   if (!root.IsMap()) fail(path, root, "a study must be a YAML map with 'variants:' and 'metrics:'");
+  // yaml-cpp keeps both of two equal keys and a lookup sees the first, while iterating
+  // sees both: a repeated sweep key would be swept twice.
+  reject_duplicate_keys(root, path, "study");
   static const std::set<std::string> kKeys = {"study", "description", "variants", "baseline",
                                               "sweep", "repeats",     "metrics",  "settings"};
   for (auto it = root.begin(); it != root.end(); ++it) {
@@ -284,19 +417,28 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   }
   Study study;
   study.file = path;
-  study.name = root["study"] ? root["study"].Scalar() : std::filesystem::path(path).stem().string();
+  if (const YAML::Node name = root["study"]) {
+    study.name = scalar(path, name, "'study'");
+    check_name(path, name, "the study name", study.name, NameUse::kFolder);
+  } else {
+    study.name = std::filesystem::path(path).stem().string();
+  }
   const YAML::Node variants = root["variants"];
   if (!variants || !variants.IsSequence() || variants.size() == 0) {
     fail(path, variants ? variants : root, "'variants:' must be a list of {name, model, set}");
   }
-  std::set<std::string> names;
+  std::map<std::string, SourceLocation> names;
   for (const YAML::Node& entry : variants) {
     if (!entry.IsMap()) fail(path, entry, "a variant must be a map {name: ..., model: ...}");
     VariantSpec variant{required(path, entry, "name", "a variant's 'name'"),
                         required(path, entry, "model", "a variant's 'model'"),
                         read_overrides(path, entry["set"])};
-    if (!names.insert(variant.name).second) {
-      fail(path, entry["name"], fmt::format("duplicate variant name '{}'", variant.name));
+    check_name(path, entry["name"], "a variant name", variant.name, NameUse::kFolder);
+    const auto [first, inserted] = names.emplace(variant.name, located(path, entry["name"]));
+    if (!inserted) {
+      fail(path, entry["name"],
+           fmt::format("duplicate variant name '{}' (first at {})", variant.name,
+                       first->second.to_string()));
     }
     std::error_code missing;  // a name too long for the file system is an error, not a throw
     if (!std::filesystem::is_regular_file(study.model_path(variant), missing)) {
@@ -337,6 +479,8 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     }
     metric.name = entry["name"] ? required(path, entry, "name", "'name'")
                                 : metric.output + "_" + metric.statistic;
+    check_name(path, entry["name"] ? entry["name"] : entry, "a metric name", metric.name,
+               NameUse::kColumn);
     if (!metric_names.insert(metric.name).second) {
       fail(path, entry, fmt::format("duplicate metric name '{}'", metric.name));
     }
@@ -379,23 +523,55 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
       }
     }
   }
+  check_cases(path, root, study);
   return study;
 }
 }  // namespace
 
+std::string case_folder(const std::string& directory, const StudyCase& study_case) {
+  return (std::filesystem::path(directory) / "cases" / study_case.name).string();
+}
+
+void load_variant_plugins(const Study& study) {
+  for (const VariantSpec& variant : study.variants) {
+    throw_if_interrupted("while loading the variants' plugins");
+    LoadOptions options;
+    options.overrides = variant.overrides;
+    try {
+      (void)load_model(study.model_path(variant), options);
+    } catch (const InterruptedError&) {
+      throw;
+    } catch (const std::exception&) {
+      // Its cases fail with this error, each in its own folder.
+    }
+  }
+}
+
+namespace {
+
+void remove_file(const std::filesystem::path& file) {
+  std::error_code error;
+  std::filesystem::remove(file, error);
+  if (error) {
+    throw OutputError(fmt::format("cannot remove '{}': {}", file.string(), error.message()));
+  }
+}
+
+}  // namespace
+
 CaseResult run_case(const Study& study, const StudyCase& study_case, const std::string& directory) {
-  const std::string folder = case_directory(directory, study_case);
-  std::filesystem::create_directories(folder);
-  std::filesystem::remove(std::filesystem::path(folder) / "error.txt");
+  const std::filesystem::path folder = case_folder(directory, study_case);
   CaseResult result;
   try {
+    create_output_folder(folder.string());
+    remove_file(folder / "error.txt");
     LoadOptions options;
     options.overrides = study_case.overrides;
     options.t_end = study.t_end;
     if (study.max_wall > 0.0) options.max_wall = study.max_wall;
     const Model model = load_model(study.model_path(study.variants[study_case.variant]), options);
     System system(model);
-    CsvRecorder csv((std::filesystem::path(folder) / "result.csv").string(), model.outputs);
+    CsvRecorder csv((folder / "result.csv").string(), model.outputs);
     struct Both final : OutputSink {
       OutputSink* first;
       MemoryRecorder* second;
@@ -417,40 +593,97 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
       result.units.push_back(metric_unit(metric, model));
       text += fmt::format("{},{},{}\n", metric.name, result.units.back(), format_value(value));
     }
-    write_atomically((std::filesystem::path(folder) / "metrics.csv").string(), text);
+    write_file_atomically((folder / "metrics.csv").string(), text);
     result.ok = true;
   } catch (const InterruptedError&) {
     throw;  // not the case's failure: the batch stops
   } catch (const std::exception& error) {
     result.ok = false;
     result.error = error.what();
-    std::filesystem::remove(std::filesystem::path(folder) / "metrics.csv");
-    write_atomically((std::filesystem::path(folder) / "error.txt").string(), result.error + "\n");
+    try {
+      // error.txt first: it is what read_case() looks at first.
+      write_file_atomically((folder / "error.txt").string(), result.error + "\n");
+      remove_file(folder / "metrics.csv");
+    } catch (const std::exception& also) {
+      // The folder holds no record of the failure (a full disk): the case reads as not
+      // run, and the batch reports both errors.
+      result.error += fmt::format(" (and recording this failed too: {})", also.what());
+    }
   }
   return result;
 }
 
+namespace {
+
+// The whole file; std::nullopt when it does not exist (or cannot be opened).
+std::optional<std::string> read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+CaseResult damaged(const std::filesystem::path& file, int line, const std::string& what) {
+  CaseResult result;
+  result.damaged = true;
+  result.error = line > 0 ? fmt::format("{}:{}: {}", file.string(), line, what)
+                          : fmt::format("{}: {}", file.string(), what);
+  return result;
+}
+
+// Every file hpsim writes ends in a newline; one that does not was cut short.
+bool complete(const std::string& text) { return !text.empty() && text.back() == '\n'; }
+
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) {
+    fields.push_back(line.substr(start, comma - start));
+  }
+  fields.push_back(line.substr(start));
+  return fields;
+}
+
+}  // namespace
+
 std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_case,
                                     const std::string& directory) {
-  const std::filesystem::path folder = case_directory(directory, study_case);
-  CaseResult result;
-  if (std::ifstream error(folder / "error.txt"); error) {
-    std::getline(error, result.error);
+  const std::filesystem::path folder = case_folder(directory, study_case);
+  const char* const kCutShort = "cut short (no newline at the end): the case has to run again";
+  if (const std::optional<std::string> error = read_text(folder / "error.txt")) {
+    if (!complete(*error)) return damaged(folder / "error.txt", 0, kCutShort);
+    CaseResult result;
+    result.error = error->substr(0, error->find('\n'));
     return result;
   }
-  std::ifstream metrics(folder / "metrics.csv");
-  if (!metrics) return std::nullopt;
+  const std::filesystem::path file = folder / "metrics.csv";
+  const std::optional<std::string> text = read_text(file);
+  if (!text) return std::nullopt;
+  if (!complete(*text)) return damaged(file, 0, kCutShort);
+  std::istringstream lines(*text);
   std::string line;
-  std::getline(metrics, line);
-  std::map<std::string, std::pair<std::string, double>> by_name;
-  while (std::getline(metrics, line)) {
-    std::stringstream fields(line);
-    std::string name, unit, value;
-    std::getline(fields, name, ',');
-    std::getline(fields, unit, ',');
-    std::getline(fields, value, ',');
-    by_name[name] = {unit, std::stod(value)};
+  std::getline(lines, line);
+  if (line != "metric,unit,value") {
+    return damaged(file, 1, fmt::format("the header is '{}', expected 'metric,unit,value'", line));
   }
+  std::map<std::string, std::pair<std::string, double>> by_name;
+  for (int number = 2; std::getline(lines, line); ++number) {
+    const std::vector<std::string> fields = fields_of(line);
+    if (fields.size() != 3) {
+      return damaged(file, number, fmt::format("'{}' is not 'metric,unit,value'", line));
+    }
+    const std::string& value = fields[2];
+    char* end = nullptr;
+    const double number_value = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size()) {
+      return damaged(file, number, fmt::format("the value '{}' is not a number", value));
+    }
+    if (!by_name.emplace(fields[0], std::pair{fields[1], number_value}).second) {
+      return damaged(file, number, fmt::format("metric '{}' appears twice", fields[0]));
+    }
+  }
+  CaseResult result;
   for (const MetricSpec& metric : study.metrics) {
     auto found = by_name.find(metric.name);
     if (found == by_name.end()) return std::nullopt;  // written by another version of the study
@@ -462,7 +695,7 @@ std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_c
 }
 
 int write_summary(const Study& study, const std::vector<std::string>& directories,
-                  const std::string& output_directory) {
+                  const std::string& output_directory, std::vector<std::string>* damaged) {
   const std::vector<StudyCase> cases = study.cases();
   // Mean over repeats, per (point, variant); NaN where a case is missing or failed.
   const int variants = static_cast<int>(study.variants.size());
@@ -473,12 +706,21 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
   std::vector<std::string> units(metrics, "");
   std::vector<std::string> problems;
   for (const StudyCase& study_case : cases) {
+    throw_if_interrupted("while reading the case results");
+    // The first usable result: a damaged one in one folder may be complete in another.
     std::optional<CaseResult> result;
     for (const std::string& directory : directories) {
-      if ((result = read_case(study, study_case, directory))) break;
+      std::optional<CaseResult> found = read_case(study, study_case, directory);
+      if (found && (!found->damaged || !result)) result = std::move(found);
+      if (result && !result->damaged) break;
     }
     if (!result) {
       problems.push_back(fmt::format("{}: not run", study_case.name));
+      continue;
+    }
+    if (result->damaged) {
+      problems.push_back(fmt::format("{}: damaged result: {}", study_case.name, result->error));
+      if (damaged != nullptr) damaged->push_back(result->error);
       continue;
     }
     if (!result->ok) {
@@ -569,9 +811,16 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
     markdown += "\n## Cases without results\n\n";
     for (const std::string& problem : problems) markdown += "- " + problem + "\n";
   }
-  std::filesystem::create_directories(output_directory);
-  write_atomically((std::filesystem::path(output_directory) / "summary.csv").string(), csv);
-  write_atomically((std::filesystem::path(output_directory) / "summary.md").string(), markdown);
+  create_output_folder(output_directory);
+  // Both written out before either replaces an older one.
+  OutputFile csv_file((std::filesystem::path(output_directory) / "summary.csv").string());
+  OutputFile markdown_file((std::filesystem::path(output_directory) / "summary.md").string());
+  csv_file.write(csv);
+  markdown_file.write(markdown);
+  csv_file.finish();
+  markdown_file.finish();
+  csv_file.commit();
+  markdown_file.commit();
   return static_cast<int>(problems.size());
 }
 

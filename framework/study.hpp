@@ -8,6 +8,7 @@
 // See docs/studies.md.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -45,6 +46,10 @@ struct StudyCase {
 };
 
 struct Study {
+  // Every case is a run and a folder: more than this is a mistake in the study file (a
+  // sweep of 256^4 points), refused before any case list is built.
+  static constexpr std::size_t kMaxCases = 100000;
+
   std::string name;
   std::string file;
   std::vector<VariantSpec> variants;
@@ -56,33 +61,50 @@ struct Study {
   double metrics_from = 0.0;
   double max_wall = 0.0;  // s of wall time per case; 0: no limit
 
+  // Both throw std::length_error past kMaxCases (load_study refuses such studies).
   std::vector<StudyCase> cases() const;
   int points() const;
+  // variants x sweep points x repeats.
+  std::size_t case_count() const;
   std::string point_label(int point) const;  // "" without a sweep
   std::string model_path(const VariantSpec& variant) const;
 };
 
-// Throws ModelError (file:line:column) for any error in the study file.
+// Throws ModelError (file:line:column) for any error in the study file: among others a
+// duplicate key in any map, a variant or study name that is not a single folder name, two
+// cases that would share a folder, or more than Study::kMaxCases cases.
 Study load_study(const std::string& path);
 // The same from text; model paths are relative to `path`, which need not exist.
 Study load_study_from_string(const std::string& text, const std::string& path);
 
 struct CaseResult {
   bool ok = false;
+  // A result file cut short or altered (a killed run, a full disk): `error` says which
+  // file, which line and what is wrong. The case has to run again.
+  bool damaged = false;
   std::string error;
   std::vector<double> values;  // one per metric
   std::vector<std::string> units;
 };
 
+// DIR/cases/<name>
+std::string case_folder(const std::string& directory, const StudyCase& study_case);
+
+// Loads each variant's model once, so that the plugins it names are loaded before cases
+// run in parallel. A model that does not load is left to its cases to report.
+void load_variant_plugins(const Study& study);
+
 // Runs `study_case`, writing DIR/cases/<name>/{result.csv, result.units.csv, metrics.csv}
-// (or error.txt). Never throws for a failing model: the failure is the result.
+// (or error.txt). Never throws for a failing model or an unwritable folder: the failure is
+// the result. Throws InterruptedError when stopped from outside.
 CaseResult run_case(const Study& study, const StudyCase& study_case, const std::string& directory);
 // A case's result read back from its folder; std::nullopt if it has not run.
 std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_case,
                                     const std::string& directory);
 // summary.csv and summary.md from the case folders under each of `directories`.
-// Returns the number of cases missing or failed.
+// Returns the number of cases missing, failed or damaged; the damaged ones' errors are
+// added to `damaged` when given. Throws OutputError when the summary cannot be written.
 int write_summary(const Study& study, const std::vector<std::string>& directories,
-                  const std::string& output_directory);
+                  const std::string& output_directory, std::vector<std::string>* damaged = nullptr);
 
 }  // namespace hpsim

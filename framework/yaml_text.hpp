@@ -16,4 +16,11 @@ YAML::Node parse_yaml(const std::string& text, const std::string& path,
 // file" located at the path.
 YAML::Node parse_yaml_file(const std::string& path, const std::string& what);
 
+// Throws ModelError at the second of two equal keys in any map of `root` (nested maps and
+// lists included), naming the map and where the first one is; yaml-cpp itself keeps both,
+// and a lookup sees only the first. A key that is not a plain value is an error too.
+// `path` names the text, `what` the document ("study").
+void reject_duplicate_keys(const YAML::Node& root, const std::string& path,
+                           const std::string& what);
+
 }  // namespace hpsim
