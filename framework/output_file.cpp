@@ -143,12 +143,22 @@ void write_file_atomically(const std::string& path, std::string_view text) {
 }
 
 void create_output_folder(const std::string& path) {
+  // The nearest part of the path that exists has to be a folder: "results/cases" with a
+  // file named "results" is that file's error, not "Not a directory".
   std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status)) {
-    throw OutputError(fmt::format(
-        "cannot use '{}' as a folder: it is {}", path,
-        std::filesystem::is_regular_file(status) ? "a file" : "something else (not a folder)"));
+  for (std::filesystem::path part = path; !part.empty(); part = part.parent_path()) {
+    const std::filesystem::file_status status = std::filesystem::status(part, error);
+    if (!std::filesystem::exists(status)) {
+      if (part == part.parent_path()) break;
+      continue;
+    }
+    if (!std::filesystem::is_directory(status)) {
+      throw OutputError(fmt::format("cannot use '{}' as a folder: it is {}", part.string(),
+                                    std::filesystem::is_regular_file(status)
+                                        ? "a file"
+                                        : "something else (not a folder)"));
+    }
+    break;
   }
   std::filesystem::create_directories(path, error);
   if (error) {
