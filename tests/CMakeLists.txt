@@ -46,5 +46,11 @@ if(HPSIM_SANITIZE)
   set_tests_properties(Batch.StudiesSummariesMpiShardsAndPlots PROPERTIES
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+# Outputs (links, FIFOs, devices, full disks), strict integer options, refused study files,
+# damaged results and plugins under parallel workers, from the command line.
+add_test(NAME Batch.RobustOutputsOptionsAndStudies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/batch/test_robust_outputs.sh $<TARGET_FILE:hpsim_cli>
+                 ${CMAKE_SOURCE_DIR} $<TARGET_FILE:hpsim_test_gain_plugin>)
+set_tests_properties(Batch.RobustOutputsOptionsAndStudies PROPERTIES TIMEOUT 600)
 add_test(NAME Plot.EveryKindAndItsErrors
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_hpsim_plot.sh ${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py)

@@ -16,6 +16,7 @@ import argparse
 import csv
 import math
 import os
+import stat
 import sys
 import tempfile
 
@@ -130,38 +131,79 @@ def load_runs(paths, labels):
     return [Run(path, label) for path, label in zip(paths, labels or default_labels(paths))]
 
 
+def output_target(path):
+    """The file a figure for `path` goes to, and whether it is written in place.
+
+    A symbolic link is followed (its target is replaced, the link stays); a character
+    device (/dev/null) or FIFO is written directly, since renaming a file over it would
+    replace it; any other kind of file is refused. As hpsim's own writer does."""
+    target = os.path.realpath(path)
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        return target, False
+    except OSError as error:
+        raise PlotError(f"cannot write '{path}': {error.strerror or error}") from None
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return target, True
+    if stat.S_ISREG(mode):
+        return target, False
+    kind = "a folder" if stat.S_ISDIR(mode) else "a socket" if stat.S_ISSOCK(mode) \
+        else "a block device" if stat.S_ISBLK(mode) else "not a regular file"
+    raise PlotError(f"cannot write '{path}': it is {kind}; an output must be a regular file, "
+                    "a character device such as /dev/null, or a FIFO")
+
+
 def check_output(path):
-    """Fails early (before any work) on an unsupported extension or missing directory."""
+    """Fails early (before any work) on an unsupported extension, a missing directory or a
+    kind of file that is not written."""
     extension = os.path.splitext(path)[1].lower()
     if extension not in FORMATS:
         raise PlotError(f"output '{path}': unsupported extension '{extension}' (use .png or .svg)")
-    directory = os.path.dirname(os.path.abspath(path))
+    target, _ = output_target(path)
+    directory = os.path.dirname(target)
     if not os.path.isdir(directory):
         raise PlotError(f"output '{path}': directory '{directory}' does not exist")
 
 
 def save_figure(figure, path, title):
-    """Writes to a temporary file in the target's directory, then renames it into
-    place, so readers never see a half-written figure."""
+    """Writes to a temporary file beside the target, then renames it into place, so
+    readers never see a half-written figure; a device or FIFO is written directly."""
     figure.suptitle(title)
     figure.tight_layout()
     extension = os.path.splitext(path)[1].lower()
-    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=extension,
-                                         dir=os.path.dirname(os.path.abspath(path)))
+    target, in_place = output_target(path)
+    try:
+        if in_place:
+            with open(target, "wb") as handle:
+                figure.savefig(handle, dpi=100, format=extension[1:])
+            return
+        save_replacing(figure, target, extension)
+    except OSError as error:
+        raise PlotError(f"cannot write '{path}': {error.strerror or error}") from None
+    finally:
+        plt.close(figure)
+
+
+def save_replacing(figure, target, extension):
+    """The figure in a temporary beside `target`, renamed over it; the temporary is removed
+    on any failure. The new file keeps the permissions of the one it replaces."""
+    handle, temporary = tempfile.mkstemp(prefix=f".{os.path.basename(target)}.", suffix=extension,
+                                         dir=os.path.dirname(target))
     os.close(handle)
     try:
         figure.savefig(temporary, dpi=100, format=extension[1:])
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp creates 0600; give normal permissions
-        os.replace(temporary, path)
-    except BaseException as error:
+        try:
+            mode = stat.S_IMODE(os.stat(target).st_mode)
+        except FileNotFoundError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask  # mkstemp creates 0600; give normal permissions
+        os.chmod(temporary, mode)
+        os.replace(temporary, target)
+    except BaseException:
         os.unlink(temporary)
-        if isinstance(error, OSError):
-            raise PlotError(f"cannot write '{path}': {error.strerror or error}") from None
         raise
-    finally:
-        plt.close(figure)
 
 
 def subplot_grid(count, width=9.0, height=2.8, columns=1):

@@ -6,19 +6,7 @@ hpsim="$1"
 source_dir="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-check() {  # description, command...
-  local description="$1"
-  shift
-  if "$@" > "$work/last.log" 2>&1; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAILED: $description"
-    sed 's/^/    /' "$work/last.log" | tail -n 20
-  fi
-}
+source "$(dirname "$0")/lib.sh"
 study="$source_dir/models/studies/table1_quarter_car.yaml"
 
 check "batch -j 1 runs the study" "$hpsim" batch "$study" -j 1 -o "$work/j1"
