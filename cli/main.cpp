@@ -144,8 +144,9 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
         "{} sample hits, {:.3f} s wall\n",
         model.name, model.settings.t_start, model.settings.t_end, recorder.rows(),
         model.outputs.size(), output_path,
-        recorder.writes_units() ? "units: " + hpsim::CsvRecorder::units_path(output_path)
-                                : std::string("no units file beside a device or FIFO"),
+        recorder.writes_units()
+            ? "units: " + hpsim::CsvRecorder::units_path(output_path)
+            : std::string("no units file: the output is a device, FIFO or open descriptor"),
         stats.unknowns, stats.nonzeros, stats.linear_solver, stats.steps,
         stats.residual_evaluations, stats.jacobian_evaluations, stats.zero_crossing_events,
         stats.sample_hits, seconds);

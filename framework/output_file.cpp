@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 
 namespace hpsim {
@@ -40,6 +42,34 @@ std::string resolve_links(const std::string& path) {
   refuse(path, reason(ELOOP));
 }
 
+// The descriptor that `path` names when it is one this process has open already
+// (/dev/stdout, /dev/fd/3, /proc/self/fd/3): the caller's redirection, whose file is not
+// ours to replace and whose link leads to no usable path ("pipe:[123]").
+std::optional<int> own_descriptor(const std::string& path) {
+  const std::filesystem::path own_folder =
+      fmt::format("/proc/{}/fd", static_cast<long>(::getpid()));
+  std::filesystem::path current = path;
+  for (int hops = 0; hops <= kMaxSymbolicLinks; ++hops) {
+    std::error_code error;
+    const std::filesystem::path parent =
+        current.parent_path().empty() ? "." : current.parent_path();
+    if (std::filesystem::canonical(parent, error) == own_folder && !error) {
+      int descriptor = -1;
+      const std::string name = current.filename().string();
+      const auto [end, failed] =
+          std::from_chars(name.data(), name.data() + name.size(), descriptor);
+      if (failed == std::errc() && end == name.data() + name.size()) return descriptor;
+      return std::nullopt;
+    }
+    struct stat info {};
+    if (::lstat(current.c_str(), &info) != 0 || !S_ISLNK(info.st_mode)) return std::nullopt;
+    const std::filesystem::path link = std::filesystem::read_symlink(current, error);
+    if (error) return std::nullopt;
+    current = link.is_absolute() ? link : current.parent_path() / link;
+  }
+  return std::nullopt;
+}
+
 const char* kind_of(mode_t mode) {
   if (S_ISDIR(mode)) return "a folder";
   if (S_ISSOCK(mode)) return "a socket";
@@ -54,17 +84,25 @@ std::string temporary_for(const std::string& target) {
 
 }  // namespace
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)), target_(resolve_links(path_)) {
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) refuse(path_, "no file name given");
-  struct stat info {};
-  const bool exists = ::stat(target_.c_str(), &info) == 0;
-  if (!exists && errno != ENOENT) refuse(path_, reason(errno));
-  if (exists && (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode))) {
-    // A FIFO's open waits for its reader, as a shell redirection does.
-    descriptor_ = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+  if (const std::optional<int> descriptor = own_descriptor(path_)) {
+    // Shared with the caller, so that its offset (a file opened with `>`) moves on.
+    descriptor_ = ::fcntl(*descriptor, F_DUPFD_CLOEXEC, 0);
     if (descriptor_ < 0) refuse(path_, reason(errno));
     return;
   }
+  struct stat info {};
+  if (::stat(path_.c_str(), &info) == 0 && (S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode))) {
+    // Opened by the name given, links and all: /dev/stdout leads to "pipe:[123]", which
+    // is no path. A FIFO's open waits for its reader, as a shell redirection does.
+    descriptor_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    if (descriptor_ < 0) refuse(path_, reason(errno));
+    return;
+  }
+  target_ = resolve_links(path_);
+  const bool exists = ::stat(target_.c_str(), &info) == 0;
+  if (!exists && errno != ENOENT) refuse(path_, reason(errno));
   if (exists && !S_ISREG(info.st_mode)) {
     refuse(path_, fmt::format("it is {}; an output must be a regular file, a character device "
                               "such as /dev/null, or a FIFO",
@@ -153,10 +191,9 @@ void create_output_folder(const std::string& path) {
       continue;
     }
     if (!std::filesystem::is_directory(status)) {
-      throw OutputError(fmt::format("cannot use '{}' as a folder: it is {}", part.string(),
-                                    std::filesystem::is_regular_file(status)
-                                        ? "a file"
-                                        : "something else (not a folder)"));
+      throw OutputError(fmt::format(
+          "cannot use '{}' as a folder: it is {}", part.string(),
+          std::filesystem::is_regular_file(status) ? "a file" : "something else (not a folder)"));
     }
     break;
   }

@@ -8,7 +8,8 @@
 // - a symbolic link is followed: the temporary goes beside its final target, which is
 //   replaced, and the link stays;
 // - a character device (/dev/null, a terminal) or a FIFO is written directly: renaming a
-//   file over it would replace the device;
+//   file over it would replace the device; so is a descriptor this process has open
+//   (/dev/stdout, /dev/fd/N), whatever it leads to;
 // - anything else (a folder, a socket, a block device) is refused before any work.
 // Every write, flush and close is checked; on any failure the temporary is removed.
 #pragma once
@@ -41,7 +42,7 @@ class OutputFile {
   void commit();
 
   const std::string& path() const { return path_; }
-  // A character device or FIFO, written in place.
+  // A character device, FIFO or open descriptor, written in place.
   bool is_stream() const { return temporary_.empty(); }
 
  private:

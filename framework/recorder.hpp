@@ -4,7 +4,8 @@
 //
 // OUT.csv: header "time,<output names...>", one row per output time, values in SI.
 // OUT.units.csv: "name,unit" for time and every output (the units sidecar). Not written
-// when OUT is a character device or FIFO: a sidecar beside /dev/null would be a file in /dev.
+// when OUT is a character device, a FIFO or an open descriptor (/dev/stdout): a sidecar
+// beside /dev/null would be a file in /dev.
 #pragma once
 
 #include <memory>
@@ -29,7 +30,7 @@ class CsvRecorder final : public OutputSink {
   // failure. Unless it succeeds, destruction removes the temporary files.
   void commit();
   std::size_t rows() const { return rows_; }
-  // False when the CSV goes to a character device or FIFO.
+  // False when the CSV goes to a character device, FIFO or open descriptor.
   bool writes_units() const { return units_ != nullptr; }
 
   // "out.csv" -> "out.units.csv"

@@ -2,6 +2,7 @@
 // in place (never replaced by a file), other kinds of file are refused, and a write that
 // fails (a full disk) leaves no partial file and no temporary behind. Everything happens in
 // a temporary folder; a full disk is a file-size limit (RLIMIT_FSIZE) in a child process.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
@@ -140,6 +141,18 @@ TEST_F(OutputFiles, AFifoIsWrittenInPlaceForItsReader) {
   EXPECT_EQ(read_text(received), "time,x,v\n0,0,-0\n0.01,0.5,-0.25\n");
   // No units sidecar beside a stream, and no temporary.
   EXPECT_EQ(names_in(folder_), (std::vector<std::string>{"pipe.csv", "received"}));
+}
+
+// `-o /dev/stdout > file`: the caller's descriptor is written through, not replaced, and
+// no units file is made beside it (in /dev). /proc/self/fd is the same without /dev.
+TEST_F(OutputFiles, ADescriptorOfThisProcessIsWrittenThrough) {
+  const fs::path file = folder_ / "redirected.csv";
+  const int descriptor = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(descriptor, 0);
+  EXPECT_NO_THROW(record_csv("/proc/self/fd/" + std::to_string(descriptor), 1));
+  ::close(descriptor);
+  EXPECT_EQ(read_text(file), "time,x,v\n0,0,-0\n");
+  EXPECT_EQ(names_in(folder_), std::vector<std::string>{"redirected.csv"});
 }
 
 TEST_F(OutputFiles, ACharacterDeviceIsWrittenInPlace) {
