@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <chrono>
-#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -65,10 +64,8 @@ CLI::Option* add_whole_number_option(CLI::App* command, const std::string& flags
   const auto set = [&target, name, lowest, highest](const std::string& text) {
     const std::optional<int> value = whole_number(text);
     if (!value || *value < lowest || *value > highest) {
-      const std::string range = highest == INT_MAX ? fmt::format("≥ {}", lowest)
-                                                   : fmt::format("from {} to {}", lowest, highest);
-      throw CLI::ValidationError(
-          fmt::format("{} must be a whole number {} (got '{}')", name, range, text));
+      throw CLI::ValidationError(fmt::format("{} must be a whole number from {} to {} (got '{}')",
+                                             name, lowest, highest, text));
     }
     target = *value;
   };

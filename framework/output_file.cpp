@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <system_error>
+#include <vector>
 
 namespace hpsim {
 
@@ -27,45 +28,36 @@ std::string reason(int error_number) { return std::system_category().message(err
   throw OutputError(fmt::format("cannot write '{}': {}", path, why));
 }
 
-// `path` with every symbolic link along the last component followed, so that the file
-// that is replaced is the link's target and not the link.
-std::string resolve_links(const std::string& path) {
-  std::filesystem::path current = path;
-  for (int hops = 0; hops <= kMaxSymbolicLinks; ++hops) {
+// The paths that `path` leads to, one per symbolic link followed along its last component;
+// the last is no link (or does not exist).
+std::vector<std::filesystem::path> link_chain(const std::string& path) {
+  std::vector<std::filesystem::path> chain = {path};
+  while (chain.size() <= kMaxSymbolicLinks) {
+    const std::filesystem::path& current = chain.back();
     struct stat info {};
-    if (::lstat(current.c_str(), &info) != 0 || !S_ISLNK(info.st_mode)) return current.string();
+    if (::lstat(current.c_str(), &info) != 0 || !S_ISLNK(info.st_mode)) return chain;
     std::error_code error;
     const std::filesystem::path link = std::filesystem::read_symlink(current, error);
     if (error) refuse(path, error.message());
-    current = link.is_absolute() ? link : current.parent_path() / link;
+    chain.push_back(link.is_absolute() ? link : current.parent_path() / link);
   }
   refuse(path, reason(ELOOP));
 }
 
-// The descriptor that `path` names when it is one this process has open already
-// (/dev/stdout, /dev/fd/3, /proc/self/fd/3): the caller's redirection, whose file is not
-// ours to replace and whose link leads to no usable path ("pipe:[123]").
-std::optional<int> own_descriptor(const std::string& path) {
+// The descriptor that a chain of links reaches when it is one this process has open
+// already (/dev/stdout, /dev/fd/3, /proc/self/fd/3): the caller's redirection, whose file
+// is not ours to replace and whose link may lead to no path at all ("pipe:[123]").
+std::optional<int> own_descriptor(const std::vector<std::filesystem::path>& chain) {
   const std::filesystem::path own_folder =
       fmt::format("/proc/{}/fd", static_cast<long>(::getpid()));
-  std::filesystem::path current = path;
-  for (int hops = 0; hops <= kMaxSymbolicLinks; ++hops) {
+  for (const std::filesystem::path& hop : chain) {
     std::error_code error;
-    const std::filesystem::path parent =
-        current.parent_path().empty() ? "." : current.parent_path();
-    if (std::filesystem::canonical(parent, error) == own_folder && !error) {
-      int descriptor = -1;
-      const std::string name = current.filename().string();
-      const auto [end, failed] =
-          std::from_chars(name.data(), name.data() + name.size(), descriptor);
-      if (failed == std::errc() && end == name.data() + name.size()) return descriptor;
-      return std::nullopt;
-    }
-    struct stat info {};
-    if (::lstat(current.c_str(), &info) != 0 || !S_ISLNK(info.st_mode)) return std::nullopt;
-    const std::filesystem::path link = std::filesystem::read_symlink(current, error);
-    if (error) return std::nullopt;
-    current = link.is_absolute() ? link : current.parent_path() / link;
+    const std::filesystem::path parent = hop.parent_path().empty() ? "." : hop.parent_path();
+    if (std::filesystem::canonical(parent, error) != own_folder || error) continue;
+    int descriptor = -1;
+    const std::string name = hop.filename().string();
+    const auto [end, failed] = std::from_chars(name.data(), name.data() + name.size(), descriptor);
+    if (failed == std::errc() && end == name.data() + name.size()) return descriptor;
   }
   return std::nullopt;
 }
@@ -86,7 +78,8 @@ std::string temporary_for(const std::string& target) {
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) refuse(path_, "no file name given");
-  if (const std::optional<int> descriptor = own_descriptor(path_)) {
+  const std::vector<std::filesystem::path> chain = link_chain(path_);
+  if (const std::optional<int> descriptor = own_descriptor(chain)) {
     // Shared with the caller, so that its offset (a file opened with `>`) moves on.
     descriptor_ = ::fcntl(*descriptor, F_DUPFD_CLOEXEC, 0);
     if (descriptor_ < 0) refuse(path_, reason(errno));
@@ -100,7 +93,7 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     if (descriptor_ < 0) refuse(path_, reason(errno));
     return;
   }
-  target_ = resolve_links(path_);
+  target_ = chain.back().string();
   const bool exists = ::stat(target_.c_str(), &info) == 0;
   if (!exists && errno != ENOENT) refuse(path_, reason(errno));
   if (exists && !S_ISREG(info.st_mode)) {

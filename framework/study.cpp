@@ -20,7 +20,6 @@
 #include "framework/interruption.hpp"
 #include "framework/netlist.hpp"
 #include "framework/output_file.hpp"
-#include "framework/plugin.hpp"
 #include "framework/recorder.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
@@ -214,10 +213,6 @@ std::string metric_unit(const MetricSpec& metric, const Model& model) {
 
 std::string format_value(double value) { return fmt::format("{:.10g}", value); }
 
-}  // namespace
-
-namespace {
-
 // The product, or std::nullopt when it does not fit in std::size_t.
 std::optional<std::size_t> product(const std::vector<std::size_t>& factors) {
   std::size_t result = 1;
@@ -332,26 +327,33 @@ Study load_study_from_string(const std::string& text, const std::string& path) {
 
 namespace {
 
-enum class NameUse { kColumn, kFolder };
+bool has_control_character(const std::string& name) {
+  return std::any_of(name.begin(), name.end(),
+                     [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+}
 
-// Names end up in summary.csv and summary.md (a comma or quote would shift the columns, a
-// '|' the tables) and, for variants and the study, as folder names (a '/' or '..' would
-// write outside the results folder).
-void check_name(const std::string& file, const YAML::Node& node, const std::string& what,
-                const std::string& name, NameUse use) {
-  const bool control =
-      std::any_of(name.begin(), name.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
-  if (name.empty() || control || name.find_first_of(",\"|") != std::string::npos) {
+// Variant and metric names head columns of summary.csv and summary.md: a comma or quote
+// would shift the CSV's columns, a '|' the tables'.
+void check_column_name(const std::string& file, const YAML::Node& node, const std::string& what,
+                       const std::string& name) {
+  if (name.empty() || has_control_character(name) ||
+      name.find_first_of(",\"|") != std::string::npos) {
     fail(file, node,
          fmt::format("{} '{}' must be a non-empty name without ',', '\"', '|' or control "
                      "characters (it heads a column of the summary)",
                      what, name));
   }
-  if (use == NameUse::kFolder &&
-      (name == "." || name == ".." || name.find('/') != std::string::npos)) {
+}
+
+// Variant and study names name folders: a '/' or '..' would write outside the results
+// folder.
+void check_folder_name(const std::string& file, const YAML::Node& node, const std::string& what,
+                       const std::string& name) {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      has_control_character(name)) {
     fail(file, node,
          fmt::format("{} '{}' must be a single folder name, not a path: no '/', not '.' or "
-                     "'..' (it names the results folders)",
+                     "'..', no control characters (it names the results folders)",
                      what, name));
   }
 }
@@ -419,7 +421,7 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   study.file = path;
   if (const YAML::Node name = root["study"]) {
     study.name = scalar(path, name, "'study'");
-    check_name(path, name, "the study name", study.name, NameUse::kFolder);
+    check_folder_name(path, name, "the study name", study.name);
   } else {
     study.name = std::filesystem::path(path).stem().string();
   }
@@ -433,7 +435,8 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     VariantSpec variant{required(path, entry, "name", "a variant's 'name'"),
                         required(path, entry, "model", "a variant's 'model'"),
                         read_overrides(path, entry["set"])};
-    check_name(path, entry["name"], "a variant name", variant.name, NameUse::kFolder);
+    check_folder_name(path, entry["name"], "a variant name", variant.name);
+    check_column_name(path, entry["name"], "a variant name", variant.name);
     const auto [first, inserted] = names.emplace(variant.name, located(path, entry["name"]));
     if (!inserted) {
       fail(path, entry["name"],
@@ -479,8 +482,7 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     }
     metric.name = entry["name"] ? required(path, entry, "name", "'name'")
                                 : metric.output + "_" + metric.statistic;
-    check_name(path, entry["name"] ? entry["name"] : entry, "a metric name", metric.name,
-               NameUse::kColumn);
+    check_column_name(path, entry["name"] ? entry["name"] : entry, "a metric name", metric.name);
     if (!metric_names.insert(metric.name).second) {
       fail(path, entry, fmt::format("duplicate metric name '{}'", metric.name));
     }
