@@ -5,10 +5,12 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "framework/plugin.hpp"
 #include "framework/registry.hpp"
+#include "framework/study.hpp"
 
 namespace hpsim {
 namespace {
@@ -43,6 +45,30 @@ TEST(PluginLoader, ThreadsLoadingOnePluginAtOnceAllGetItsTypes) {
     EXPECT_EQ(errors[t], "") << "thread " << t;
     EXPECT_EQ(types[t], std::vector<std::string>{"plugintest.gain"}) << "thread " << t;
   }
+}
+
+// A batch loads each variant's model once before its workers start, and so its plugins.
+TEST(PluginLoader, AStudyLoadsItsVariantsPluginsBeforeAnyCaseRuns) {
+  const fs::path folder =
+      fs::temp_directory_path() / ("hpsim-plugin-study-" + std::to_string(::getpid()));
+  fs::create_directories(folder / "lib");
+  fs::create_symlink(HPSIM_GAIN_PLUGIN, folder / "lib" / "gain.so");
+  std::ofstream(folder / "gain.yaml") << R"(plugins: [lib/gain.so]
+components:
+  wave: {type: signal.sine, amplitude: 1, frequency: 1 Hz}
+  double: {type: plugintest.gain, gain: 2}
+connections:
+  - [wave.y, double.u]
+outputs: {doubled: double.y}
+)";
+  std::ofstream(folder / "study.yaml") << R"(variants:
+  - {name: gain, model: gain.yaml}
+metrics: [{output: doubled}]
+)";
+  const Study study = load_study((folder / "study.yaml").string());
+  load_variant_plugins(study);
+  EXPECT_NE(Registry::instance().find("plugintest.gain"), nullptr);
+  fs::remove_all(folder);
 }
 
 TEST(PluginLoader, AFolderIsNamedAsAFolder) {

@@ -260,6 +260,7 @@ TEST_F(CaseResults, CaseListsAndSummariesStopWhenInterrupted) {
   request_interruption(SIGTERM);
   EXPECT_THROW(study_.cases(), InterruptedError);
   EXPECT_THROW(write_summary(study_, {folder_.string()}, folder_.string()), InterruptedError);
+  EXPECT_THROW(load_variant_plugins(study_), InterruptedError);
   clear_interruption();
   EXPECT_FALSE(fs::exists(folder_ / "summary.csv"));
 }
