@@ -20,22 +20,28 @@ bool valid_type_name(std::string_view name) {
 }
 
 void Registry::add(ComponentType type) {
-  const std::unique_lock lock(mutex_);
-  if (loading_plugin_) {
-    type.origin = origin_;
-    pending_.push_back(std::move(type));
-    return;
+  std::string problem;
+  {
+    const std::unique_lock lock(mutex_);
+    if (loading_plugin_) {
+      type.origin = origin_;
+      pending_.push_back(std::move(type));
+      return;
+    }
+    if (!valid_type_name(type.name)) {
+      problem =
+          fmt::format("component type name '{}' is not of the form domain.snake_case", type.name);
+    } else if (const ComponentType* existing = find_locked(type.name)) {
+      problem = fmt::format("component type '{}' registered twice ({} and {})", type.name,
+                            existing->origin, origin_);
+    } else {
+      type.origin = origin_;
+      types_.push_back(std::make_unique<ComponentType>(std::move(type)));
+    }
   }
-  if (!valid_type_name(type.name)) {
-    throw std::invalid_argument(
-        fmt::format("component type name '{}' is not of the form domain.snake_case", type.name));
-  }
-  if (const ComponentType* existing = find_locked(type.name)) {
-    throw std::invalid_argument(fmt::format("component type '{}' registered twice ({} and {})",
-                                            type.name, existing->origin, origin_));
-  }
-  type.origin = origin_;
-  types_.push_back(std::make_unique<ComponentType>(std::move(type)));
+  // Thrown without the lock: unwinding takes the dynamic loader's lock, which a thread
+  // in dlopen() holds while its plugin's registrations wait for this one.
+  if (!problem.empty()) throw std::invalid_argument(problem);
 }
 
 void Registry::set_origin(std::string origin) {
