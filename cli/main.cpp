@@ -111,6 +111,8 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
 int command_check(const std::string& model_path, const LoadOptions& options) {
   const hpsim::Model model = hpsim::load_model(model_path, options);
   const hpsim::System system(model);
+  // A signal during the last steps of assembly must not end in "ok" and exit 0.
+  hpsim::throw_if_interrupted("while checking " + model_path);
   int differential = 0;
   for (double flag : system.differential()) differential += flag > 0.5 ? 1 : 0;
   std::cout << fmt::format(

@@ -115,7 +115,11 @@ ParameterValue Builder::read_or_default(ParameterSpec spec,
 
 void Builder::check_bounds(const ParameterSpec& spec, double value) {
   if (spec.bounds.contains(value)) return;
-  reader_.fail(spec.name, fmt::format("value {:g}{} is out of bounds: must be {}", value,
+  // An integer in full: 123456789 rather than 1.23457e+08.
+  const std::string shown = spec.kind == ParameterKind::kInteger
+                                ? std::to_string(static_cast<long long>(value))
+                                : fmt::format("{:g}", value);
+  reader_.fail(spec.name, fmt::format("value {}{} is out of bounds: must be {}", shown,
                                       unit_suffix(spec.unit), spec.bounds.to_string(spec.unit)));
 }
 

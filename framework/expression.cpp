@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 #include <vector>
@@ -129,9 +130,53 @@ bool is_function(std::string_view name) {
   return false;
 }
 
-Quantity finite(Quantity quantity, std::size_t column) {
-  if (!std::isfinite(quantity.value)) fail("expression evaluates to a non-finite value", column);
-  return quantity;
+std::string shown_quantity(const Quantity& quantity) {
+  const std::string value = format_number(quantity.value);
+  return quantity.dimension.dimensionless() ? value : value + " " + quantity.dimension.to_string();
+}
+
+// "1.5e+317": ten to the power `log10_value`, which is past what a double holds.
+std::string power_of_ten(double log10_value) {
+  double exponent = std::floor(log10_value);
+  char buffer[32];
+  const double mantissa = std::pow(10.0, log10_value - exponent);
+  std::string digits(
+      buffer,
+      std::to_chars(buffer, buffer + sizeof buffer, mantissa, std::chars_format::general, 3).ptr);
+  if (digits == "10") {  // rounded up to the next power
+    digits = "1";
+    exponent += 1.0;
+  }
+  return digits + "e" + (exponent < 0 ? "-" : "+") + format_number(std::fabs(exponent));
+}
+
+// What made a value that is not finite, for its message.
+struct Operation {
+  std::string text;  // as written or in SI: "1e308 GPa", "sqrt(-1)", "1e+200 * 1e+200"
+  // log10 of the magnitude the exact result has, where an overflow leaves it known.
+  double log10_magnitude = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Values stay finite: the first operation whose result is not ends the evaluation, named
+// with what it would have been.
+template <typename Describe>
+Quantity finite(Quantity quantity, std::size_t column, Describe describe) {
+  if (std::isfinite(quantity.value)) return quantity;
+  const Operation operation = describe();
+  if (std::isnan(quantity.value)) fail(operation.text + " is not a number (NaN)", column);
+  if (!std::isfinite(operation.log10_magnitude)) {
+    fail(operation.text + " is not finite (" + (quantity.value > 0 ? "+" : "-") + "inf)", column);
+  }
+  const std::string unit =
+      quantity.dimension.dimensionless() ? "" : " " + quantity.dimension.to_string();
+  fail(operation.text + " overflows: it is about " + power_of_ten(operation.log10_magnitude) +
+           unit + " in SI units, beyond the largest finite number (" +
+           power_of_ten(std::log10(std::numeric_limits<double>::max())) + ")",
+       column);
+}
+
+double log10_of_product(double a, double b) {
+  return std::log10(std::fabs(a)) + std::log10(std::fabs(b));
 }
 
 // Dimension arithmetic reports exponent overflow at column 0; point at the operator.
@@ -148,8 +193,14 @@ Quantity raise(const Quantity& base, const Quantity& exponent, std::size_t colum
   if (!exponent.dimension.dimensionless()) {
     fail("exponent must be dimensionless, not " + exponent.dimension.to_string(), column);
   }
+  const auto describe = [&] {
+    const bool bare = base.dimension.dimensionless() && base.value >= 0;
+    return Operation{(bare ? shown_quantity(base) : "(" + shown_quantity(base) + ")") + "^" +
+                         format_number(exponent.value),
+                     exponent.value * std::log10(std::fabs(base.value))};
+  };
   if (base.dimension.dimensionless()) {
-    return finite({std::pow(base.value, exponent.value), {}}, column);
+    return finite({std::pow(base.value, exponent.value), {}}, column, describe);
   }
   // Only integer powers of a dimensioned quantity have a dimension we can represent.
   if (exponent.value != std::round(exponent.value) ||
@@ -161,7 +212,7 @@ Quantity raise(const Quantity& base, const Quantity& exponent, std::size_t colum
   const int power = static_cast<int>(exponent.value);
   return finite({std::pow(base.value, power),
                  dimension_at(column, [&] { return base.dimension.pow(power); })},
-                column);
+                column, describe);
 }
 
 Quantity apply(const std::string& function, const std::vector<Quantity>& args, std::size_t column) {
@@ -209,7 +260,7 @@ Quantity apply(const std::string& function, const std::vector<Quantity>& args, s
 class Parser {
  public:
   Parser(std::string_view text, const ParameterResolver& resolve)
-      : tokens_(tokenize(text)), resolve_(resolve) {}
+      : text_(text), tokens_(tokenize(text)), resolve_(resolve) {}
 
   EvaluatedExpression parse() {
     if (peek().kind == TokenKind::kEnd) fail("empty expression", 0);
@@ -243,9 +294,14 @@ class Parser {
                  (add ? " to " : " from ") + result.dimension.to_string(),
              op.column);
       }
-      result =
-          finite({add ? result.value + right.value : result.value - right.value, result.dimension},
-                 op.column);
+      const double sum = add ? result.value + right.value : result.value - right.value;
+      result = finite({sum, result.dimension}, op.column, [&] {
+        // Halved, the sum is finite again.
+        const double half =
+            add ? result.value / 2 + right.value / 2 : result.value / 2 - right.value / 2;
+        return Operation{shown_quantity(result) + (add ? " + " : " - ") + shown_quantity(right),
+                         std::log10(std::fabs(half)) + std::log10(2.0)};
+      });
     }
     return result;
   }
@@ -260,9 +316,16 @@ class Parser {
       const Dimension dimension = dimension_at(op.column, [&] {
         return multiply ? result.dimension * right.dimension : result.dimension / right.dimension;
       });
-      result =
-          finite({multiply ? result.value * right.value : result.value / right.value, dimension},
-                 op.column);
+      if (!multiply && right.value == 0.0) {
+        fail("division by zero: " + shown_quantity(result) + " / " + shown_quantity(right),
+             op.column);
+      }
+      const double product = multiply ? result.value * right.value : result.value / right.value;
+      result = finite({product, dimension}, op.column, [&] {
+        return Operation{
+            shown_quantity(result) + (multiply ? " * " : " / ") + shown_quantity(right),
+            log10_of_product(result.value, multiply ? right.value : 1 / right.value)};
+      });
     }
     return result;
   }
@@ -312,7 +375,9 @@ class Parser {
     }
     Quantity unit = unit_symbol(advance());
     if (peek().is('^')) unit = raise_by_exponent(unit);
-    return finite({number.number * unit.value, unit.dimension}, next.column);
+    return finite({number.number * unit.value, unit.dimension}, next.column, [&] {
+      return Operation{written_since(number.column), log10_of_product(number.number, unit.value)};
+    });
   }
 
   Quantity unit_symbol(const Token& token) {
@@ -333,7 +398,7 @@ class Parser {
       plain_number_ = false;
       const std::optional<Quantity> value = resolve_ ? resolve_(token.text) : std::nullopt;
       if (!value) fail("unknown parameter '" + token.shown() + "'", token.column);
-      return finite(*value, token.column);
+      return finite(*value, token.column, [&] { return Operation{"parameter " + token.shown()}; });
     }
     if (token.kind == TokenKind::kIdentifier) {
       if (peek().is('(')) return call(token);
@@ -352,7 +417,12 @@ class Parser {
       }
       Quantity unit = unit_symbol(advance());
       if (peek().is('^')) unit = raise_by_exponent(unit);
-      return finite({inner.value * unit.value, inner.dimension * unit.dimension}, next.column);
+      const Dimension dimension =
+          dimension_at(next.column, [&] { return inner.dimension * unit.dimension; });
+      return finite({inner.value * unit.value, dimension}, next.column, [&] {
+        return Operation{"(" + shown_quantity(inner) + ") " + written_since(next.column),
+                         log10_of_product(inner.value, unit.value)};
+      });
     }
     if (token.kind == TokenKind::kEnd)
       fail("expression ends where a value was expected", token.column);
@@ -380,9 +450,24 @@ class Parser {
       args.push_back(expression());
     }
     expect_closing(open_column);
-    return finite(apply(function, args, name.column), name.column);
+    return finite(apply(function, args, name.column), name.column, [&] {
+      std::string text = function + "(";
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        text += (i == 0 ? "" : ", ") + shown_quantity(args[i]);
+      }
+      // exp is the one function that overflows; the others give NaN or an infinity.
+      return Operation{text + ")", function == "exp" ? args[0].value / std::numbers::ln10
+                                                     : std::numeric_limits<double>::quiet_NaN()};
+    });
   }
 
+  // The text from column `from` to the end of the last token taken ("1e308 GPa").
+  std::string written_since(std::size_t from) const {
+    const Token& last = tokens_[position_ - 1];
+    return std::string(text_.substr(from, last.column + last.text.size() - from));
+  }
+
+  std::string_view text_;
   std::vector<Token> tokens_;
   std::size_t position_ = 0;
   const ParameterResolver& resolve_;

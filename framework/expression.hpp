@@ -38,9 +38,11 @@ class ExpressionError : public std::runtime_error {
 // binding first: + - (binary), * /, unary + -, ^ (right-associative, so -2^2 is -4
 // and 2^-1 is 0.5), then operands: numbers ("1e-3", ".5"), a number with its unit
 // ("50 cm^3", "12 L/min" is (12 L)/min), $name (name: [A-Za-z_][A-Za-z0-9_.]*),
-// f(args), constants, unit symbols, ( ... ). Nesting deeper than 200 levels, and any
-// non-finite intermediate value ("expression evaluates to a non-finite value"), are
-// errors. Throws only ExpressionError, or whatever `resolve` itself throws.
+// f(args), constants, unit symbols, ( ... ). Nesting deeper than 200 levels, a division
+// by zero and any other non-finite intermediate value are errors, the last named by the
+// operation that made it ("1e308 GPa overflows: it is about 1e+317 kg*m^-1*s^-2 in SI
+// units, ...", "sqrt(-1) is not a number (NaN)"). Throws only ExpressionError, or
+// whatever `resolve` itself throws.
 Quantity evaluate_expression(std::string_view text, const ParameterResolver& resolve);
 
 // The value of an expression and whether it was built from plain numbers only: no

@@ -4,8 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -15,6 +15,7 @@
 
 #include "framework/describe.hpp"
 #include "framework/expression.hpp"
+#include "framework/interruption.hpp"
 #include "framework/plugin.hpp"
 #include "framework/units.hpp"
 #include "framework/yaml_text.hpp"
@@ -79,6 +80,69 @@ bool is_plain_number(const std::string& text) {
   return std::regex_match(text, pattern);
 }
 
+// A value's text as messages show it: a generated or mistaken value can be megabytes.
+std::string shown(const std::string& text) {
+  constexpr std::size_t kShownCharacters = 120;
+  if (text.size() <= kShownCharacters) return text;
+  return fmt::format("{}... ({} characters)", text.substr(0, kShownCharacters), text.size());
+}
+
+// "a -> b -> c -> d -> [N more] -> w -> x -> y -> z": a long chain shows its ends only.
+std::string chain_text(const std::vector<std::string>& links,
+                       const std::string& separator = " -> ") {
+  constexpr std::size_t kShownAtEachEnd = 4;
+  std::string text;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const bool hidden = i >= kShownAtEachEnd && i + kShownAtEachEnd < links.size();
+    if (hidden && i == kShownAtEachEnd) {
+      text += fmt::format("{}[{} more]", separator, links.size() - 2 * kShownAtEachEnd);
+    }
+    if (!hidden) text += (i == 0 ? "" : separator) + links[i];
+  }
+  return text;
+}
+
+// "top.a.a.a.[250 more].a.a.a.a": the name of a deeply nested instance.
+std::string shown_instance(const std::string& qualified) {
+  std::vector<std::string> parts;
+  std::stringstream names(qualified);
+  for (std::string part; std::getline(names, part, '.');) parts.push_back(part);
+  return chain_text(parts, ".");
+}
+
+// Every integer up to 2^53 has an exact double; past that a "whole" value is an accident
+// of rounding, and beyond 2^63 its conversion to an integer is undefined.
+constexpr double kLargestExactInteger = 9007199254740992.0;
+
+// Why `value` is not an integer, or "" when it is one.
+std::string integer_problem(double value) {
+  if (value != std::floor(value)) return fmt::format("{:g} is not a whole number", value);
+  if (std::fabs(value) > kLargestExactInteger) {
+    return fmt::format("{:g} is beyond the largest integer that is exact ({:.0f})", value,
+                       kLargestExactInteger);
+  }
+  return "";
+}
+
+// SIGINT and SIGTERM stop a load between two items; polled for each parameter, component,
+// subsystem, net and output, so that a huge netlist stops within a fraction of a second.
+void stop_if_interrupted(const std::string& file) {
+  if (interruption_signal() != 0) throw_if_interrupted("while loading " + file);
+}
+
+// A file as the file system resolves it (links, ".."), or `path` as given when that fails.
+std::string file_identity(const std::string& path) {
+  std::error_code error;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+  return error ? path : resolved.string();
+}
+
+// Subsystem files nested deeper than this are refused; a real model needs a handful of
+// levels, and each level takes call stack.
+constexpr std::size_t kMaxSubsystemNesting = 256;
+// Enclosing subsystems that an error inside a deep nesting names, at each end.
+constexpr std::size_t kShownEnclosingSubsystems = 4;
+
 // Text and location of a value, from the netlist or from --set.
 struct ValueSource {
   std::string text;
@@ -116,7 +180,11 @@ struct LoadContext {
   Model& model;
   std::map<std::string, ValueSource> component_overrides;  // qualified "a.b.mass" -> text
   std::set<std::string> consumed_overrides;
-  std::vector<std::string> file_stack;  // subsystem files being loaded, to catch cycles
+  std::vector<std::string> file_stack;       // subsystem files being loaded, for messages
+  std::vector<std::string> canonical_stack;  // the same files resolved, to catch cycles
+  // Nesting level of the innermost subsystem an error came from (0: none yet): how many
+  // enclosing subsystems its message can name.
+  std::size_t failed_level = 0;
 };
 
 // A parameter value a subsystem instance gives: a quantity, or a word for a choice
@@ -148,6 +216,7 @@ class ModelParameters {
   void add(const std::string& name, ValueSource source) {
     if (entries_.count(name) == 0) declared_.push_back(name);
     entries_[name] = Entry{std::move(source), std::nullopt, false};
+    words_.clear();
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
   const std::vector<std::string>& names() const { return declared_; }
@@ -157,6 +226,7 @@ class ModelParameters {
     Entry& target = entries_.at(name);
     target.source = ValueSource{word, where, {}, true};
     target.value.reset();
+    words_.clear();
   }
   // A value given from outside the file (a subsystem instance's parameter).
   void set_value(const std::string& name, const Quantity& value, const SourceLocation& where) {
@@ -164,8 +234,14 @@ class ModelParameters {
     target.value = value;
     target.source.where = where;
     target.source.text = "(given by the instance)";
+    words_.clear();
   }
-  Entry& entry(const std::string& name) { return entries_.at(name); }
+  // For changing an entry: what word() remembered is forgotten.
+  Entry& entry(const std::string& name) {
+    words_.clear();
+    return entries_.at(name);
+  }
+  // The value of parameter `name`, evaluating it (and what it refers to) when needed.
   std::optional<Quantity> get(std::string_view name);
   // Evaluates every parameter, so that an error in one no component uses (or in its
   // --set override) is still reported.
@@ -177,8 +253,14 @@ class ModelParameters {
  private:
   Loader& loader_;
   std::map<std::string, Entry, std::less<>> entries_;
+  // Evaluates `name` after the parameters it refers to, with an explicit stack rather than
+  // recursion: a chain of thousands of parameters must not overflow the call stack.
+  void evaluate_in_order(const std::string& name);
+  [[noreturn]] void fail_cycle(const std::string& name) const;
+
   std::vector<std::string> declared_;    // names in netlist order, to report errors in it
   std::vector<std::string> evaluating_;  // the chain being evaluated, to report cycles
+  mutable std::map<std::string, std::optional<std::string>> words_;  // word() of each name
 };
 
 class Loader {
@@ -202,6 +284,10 @@ class Loader {
                       const SourceLocation& instance);
   Scope take_scope() { return std::move(scope_); }
   Quantity evaluate(const ValueSource& source, const std::string& context);
+  // The value of `source` in SI, checked to have the dimension of `unit`; a plain number
+  // ("5") is taken as SI already.
+  double value_in_unit(const ValueSource& source, const std::string& context,
+                       const std::string& unit);
   SourceLocation where(const YAML::Node& node) const { return location_of(file_, node); }
   // A scalar's text and the location of its first character: inside the quotes of a
   // quoted scalar, so that columns of errors within the text land on the right
@@ -224,6 +310,10 @@ class Loader {
   void load_components(const YAML::Node& node, Model& model);
   void instantiate_subsystem(const std::string& name, const YAML::Node& key,
                              const YAML::Node& entry);
+  // "\n  in subsystem 'a.b' (file) instantiated at ...", the line an error from inside the
+  // subsystem at nesting `level` gets; "" when a deep nesting leaves it out.
+  std::string enclosing_subsystem_line(std::size_t level, const std::string& qualified,
+                                       const std::string& child_file, const YAML::Node& key);
   void load_ports(const YAML::Node& node);
   void merge_nets_across_files(Model& model);
   void check_overrides_consumed(const Model& model);
@@ -244,6 +334,10 @@ class Loader {
   // subsystem's external port (`direct` is then false).
   std::vector<PortRef> resolve_ports(const YAML::Node& node, const Model& model, bool& direct);
   double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
+  // A whole-number setting, at least `lowest`.
+  long long integer_setting(const YAML::Node& node, const std::string& key, long long lowest);
+  // Refuses settings that would write more rows than settings.max_rows.
+  void check_row_count(const YAML::Node& node, const SimulationSettings& settings);
 
   std::string file_;
   std::vector<std::string> lines_;  // the netlist text, to see whether a scalar is quoted
@@ -259,21 +353,56 @@ class Loader {
 std::optional<Quantity> ModelParameters::get(std::string_view name) {
   auto found = entries_.find(name);
   if (found == entries_.end()) return std::nullopt;
-  Entry& entry = found->second;
-  if (entry.value) return entry.value;
-  if (entry.evaluating) {
-    std::string chain;
-    auto start = std::find(evaluating_.begin(), evaluating_.end(), found->first);
-    for (auto it = start; it != evaluating_.end(); ++it) chain += "$" + *it + " -> ";
-    throw ModelError(entry.source.where, fmt::format("parameter '{}' depends on itself: {}${}",
-                                                     found->first, chain, found->first));
+  if (!found->second.value) {
+    if (found->second.evaluating) fail_cycle(found->first);
+    evaluate_in_order(found->first);
   }
-  entry.evaluating = true;
-  evaluating_.push_back(found->first);
-  entry.value = loader_.evaluate(entry.source, fmt::format("parameter '{}'", found->first));
-  evaluating_.pop_back();
-  entry.evaluating = false;
-  return entry.value;
+  return found->second.value;
+}
+
+void ModelParameters::evaluate_in_order(const std::string& name) {
+  // Depth first: a name is expanded (its references pushed above it) once, and evaluated
+  // when it is on top again, its references then all known. The expanded names that are
+  // not yet evaluated are the chain from `name` to the top.
+  struct Pending {
+    std::string name;
+    bool expanded = false;
+  };
+  std::vector<Pending> stack{{name}};
+  while (!stack.empty()) {
+    Entry& entry = entries_.at(stack.back().name);
+    if (entry.value) {
+      stack.pop_back();
+      continue;
+    }
+    if (!stack.back().expanded) {
+      if (entry.evaluating) fail_cycle(stack.back().name);
+      stack.back().expanded = true;
+      entry.evaluating = true;
+      evaluating_.push_back(stack.back().name);
+      const std::vector<std::string> references = referenced_parameters(entry.source.text);
+      for (auto it = references.rbegin(); it != references.rend(); ++it) {
+        if (contains(*it)) stack.push_back({*it});
+      }
+      continue;
+    }
+    const std::string evaluated = std::move(stack.back().name);
+    stack.pop_back();
+    entry.value = loader_.evaluate(entry.source, fmt::format("parameter '{}'", evaluated));
+    entry.evaluating = false;
+    evaluating_.pop_back();
+  }
+}
+
+void ModelParameters::fail_cycle(const std::string& name) const {
+  std::vector<std::string> links;
+  for (auto it = std::find(evaluating_.begin(), evaluating_.end(), name); it != evaluating_.end();
+       ++it) {
+    links.push_back("$" + *it);
+  }
+  links.push_back("$" + name);
+  throw ModelError(entries_.find(name)->second.source.where,
+                   fmt::format("parameter '{}' depends on itself: {}", name, chain_text(links)));
 }
 
 void ModelParameters::evaluate_all() {
@@ -283,19 +412,32 @@ void ModelParameters::evaluate_all() {
 }
 
 std::optional<std::string> ModelParameters::word(const std::string& name) const {
-  std::string current = name;
-  for (int depth = 0; depth < 100; ++depth) {
+  // Every link of the chain followed gets the answer: evaluate_all asks about every
+  // parameter, and a chain of n `$next` references would otherwise take n^2 steps.
+  std::vector<std::string> chain;
+  std::optional<std::string> result;
+  std::set<std::string> visited;  // a cycle of references holds no word
+  for (std::string current = name; visited.insert(current).second;) {
+    if (auto known = words_.find(current); known != words_.end()) {
+      result = known->second;
+      break;
+    }
     auto found = entries_.find(current);
-    if (found == entries_.end()) return std::nullopt;
+    if (found == entries_.end()) break;
+    chain.push_back(current);
     const std::string& text = found->second.source.text;
-    if (is_word(text)) return text;
+    if (is_word(text)) {
+      result = text;
+      break;
+    }
     if (text.size() < 2 || text[0] != '$' || !is_word(text.substr(1)) ||
         entries_.count(text.substr(1)) == 0) {
-      return std::nullopt;
+      break;
     }
     current = text.substr(1);
   }
-  return std::nullopt;
+  for (const std::string& link : chain) words_[link] = result;
+  return result;
 }
 
 std::string ModelParameters::override_note(const std::string& text) const {
@@ -329,15 +471,16 @@ ValueSource Loader::value_source(const YAML::Node& node) const {
 }
 
 Quantity Loader::evaluate(const ValueSource& source, const std::string& context) {
+  stop_if_interrupted(file_);
   try {
     return evaluate_expression(source.text,
                                [this](std::string_view name) { return parameters_.get(name); });
   } catch (const ExpressionError& error) {
     throw ModelError(at_offset(source.where, error.column()),
-                     fmt::format("{}: {} in '{}'", context, error.what(), source.text));
+                     fmt::format("{}: {} in '{}'", context, error.what(), shown(source.text)));
   } catch (const UnitError& error) {
     throw ModelError(at_offset(source.where, error.column()),
-                     fmt::format("{}: {} in '{}'", context, error.what(), source.text));
+                     fmt::format("{}: {} in '{}'", context, error.what(), shown(source.text)));
   }
 }
 
@@ -364,10 +507,13 @@ class NetlistParameterReader final : public ParameterReader {
         break;
       case ParameterKind::kInteger: {
         const Quantity q = loader_.evaluate(*source, context);
-        if (!q.dimension.dimensionless() || q.value != std::floor(q.value) ||
-            std::fabs(q.value) > 9.0e15) {
-          value_error(*source,
-                      fmt::format("{}: expected an integer, got '{}'", context, source->text));
+        const std::string problem =
+            q.dimension.dimensionless()
+                ? integer_problem(q.value)
+                : fmt::format("it has dimension {}", q.dimension.to_string());
+        if (!problem.empty()) {
+          value_error(*source, fmt::format("{}: expected an integer, got '{}': {}", context,
+                                           shown(source->text), problem));
         }
         value.integer = static_cast<long long>(q.value);
         break;
@@ -378,8 +524,8 @@ class NetlistParameterReader final : public ParameterReader {
         } else if (source->text == "false" || source->text == "no" || source->text == "off") {
           value.boolean = false;
         } else {
-          value_error(*source,
-                      fmt::format("{}: expected true or false, got '{}'", context, source->text));
+          value_error(*source, fmt::format("{}: expected true or false, got '{}'", context,
+                                           shown(source->text)));
         }
         break;
       case ParameterKind::kChoice:
@@ -389,7 +535,7 @@ class NetlistParameterReader final : public ParameterReader {
           const std::optional<std::string> word = loader_.parameters_.word(value.text.substr(1));
           if (!word) {
             value_error(*source, fmt::format("{}: '{}' does not name a parameter holding a word",
-                                             context, source->text));
+                                             context, shown(source->text)));
           }
           value.text = *word;
         }
@@ -444,18 +590,7 @@ class NetlistParameterReader final : public ParameterReader {
       throw ModelError(source.where, fmt::format("{}: expected a value in {}", context,
                                                  spec.unit.empty() ? "1" : spec.unit));
     }
-    const Quantity q = loader_.evaluate(source, context);
-    const Quantity expected = parse_unit(spec.unit);
-    if (q.dimension != expected.dimension) {
-      const bool bare_number_as_si = q.dimension.dimensionless() && is_plain_number(source.text);
-      if (!bare_number_as_si) {
-        value_error(source, fmt::format("{}: '{}' has dimension {} but {} ({}) was expected",
-                                        context, source.text, q.dimension.to_string(),
-                                        spec.unit.empty() ? "1" : spec.unit,
-                                        expected.dimension.to_string()));
-      }
-    }
-    return q.value;
+    return loader_.value_in_unit(source, context, spec.unit);
   }
 
   std::vector<double> list_value(const ValueSource& source, const ParameterSpec& spec,
@@ -659,17 +794,15 @@ void Loader::include_parameters(const YAML::Node& node) {
   for (const YAML::Node& entry : entries) {
     if (!entry.IsScalar()) fail(entry, "'include_parameters:' entries must be file names");
     const std::filesystem::path path = std::filesystem::path(file_).parent_path() / entry.Scalar();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(entry, fmt::format("cannot open the parameter file '{}'", path.string()));
-    std::ostringstream text;
-    text << in.rdbuf();
-    const YAML::Node included = parse_yaml(text.str(), path.string());
+    const YAML::Node included =
+        parse_yaml(read_yaml_text(path.string(), "parameter", where(entry)), path.string());
     if (!included.IsMap()) {
       throw ModelError(SourceLocation{path.string(), 1, 1},
                        "a parameter file must be a map of name: value");
     }
     std::set<std::string> seen;
     for (auto it = included.begin(); it != included.end(); ++it) {
+      stop_if_interrupted(path.string());
       const SourceLocation key_location = location_of(path.string(), it->first);
       const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
       if (!is_identifier(name)) {
@@ -693,6 +826,7 @@ void Loader::load_parameters(const YAML::Node& node) {
     if (!node.IsMap()) fail(node, "'parameters:' must be a map of name: value");
     check_map_keys(node, "parameters");
     for (auto it = node.begin(); it != node.end(); ++it) {
+      stop_if_interrupted(file_);
       const std::string name = it->first.Scalar();
       if (!is_identifier(name))
         fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
@@ -737,25 +871,23 @@ void Loader::load_fluid(const YAML::Node& node, Model& model) {
     if (!it->second.IsScalar()) fail(it->second, fmt::format("fluid '{}' must be a value", key));
     const ValueSource source = value_source(it->second);
     const std::string context = fmt::format("fluid '{}'", key);
-    const Quantity q = evaluate(source, context);
-    const Quantity expected = parse_unit(known->unit);
-    if (q.dimension != expected.dimension &&
-        !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-      throw ModelError(source.where,
-                       fmt::format("{}: '{}' has dimension {} but {} was expected{}", context,
-                                   source.text, q.dimension.to_string(), known->unit,
-                                   parameters_.override_note(source.text)));
-    }
-    const bool above_lower = known->lower_closed ? q.value >= known->lower : q.value > known->lower;
-    if (!above_lower || !(q.value <= known->upper)) {
+    const double value = value_in_unit(source, context, std::string(known->unit));
+    const bool above_lower = known->lower_closed ? value >= known->lower : value > known->lower;
+    const bool below_upper = value <= known->upper;
+    if (!above_lower || !below_upper) {
+      // Most properties have an upper limit only to keep the arithmetic finite: it is
+      // named when it is the one passed.
       const std::string range =
-          known->upper < 1e299 ? fmt::format("in {}{:g}, {:g}]", known->lower_closed ? "[" : "(",
-                                             known->lower, known->upper)
-                               : fmt::format("> {:g}", known->lower);
-      throw ModelError(source.where, fmt::format("{}: must be {}{}", context, range,
-                                                 parameters_.override_note(source.text)));
+          known->upper < 1e299 || !below_upper
+              ? fmt::format("in {}{:g}, {:g}]", known->lower_closed ? "[" : "(", known->lower,
+                            known->upper)
+              : fmt::format("> {:g}", known->lower);
+      const std::string unit = known->unit == "1" ? "" : fmt::format(" {}", known->unit);
+      throw ModelError(source.where,
+                       fmt::format("{}: {:g}{} is out of range: must be {}{}", context, value, unit,
+                                   range, parameters_.override_note(source.text)));
     }
-    model.fluid.set(key, q.value);
+    model.fluid.set(key, value);
   }
 }
 
@@ -763,6 +895,7 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
   if (!node.IsMap()) fail(node, "'components:' must be a map of name: {type: ..., parameters}");
   check_map_keys(node, "components");
   for (auto it = node.begin(); it != node.end(); ++it) {
+    stop_if_interrupted(file_);
     const std::string name = it->first.Scalar();
     if (!is_identifier(name)) {
       fail(it->first, fmt::format("'{}' is not a valid component name (letters, digits, _)", name));
@@ -798,6 +931,8 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
       const bool missing = error.message().find("missing required parameter") != std::string::npos;
       throw ModelError(error.where(),
                        error.message() + (missing ? unknown_parameters_note(entry, *type) : ""));
+    } catch (const InterruptedError&) {
+      throw;
     } catch (const std::exception& error) {
       fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
     }
@@ -858,16 +993,29 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   }
   const std::filesystem::path path = std::filesystem::path(file_).parent_path() / relative;
   const std::string child_file = path.lexically_normal().string();
-  if (std::find(context_.file_stack.begin(), context_.file_stack.end(), child_file) !=
-      context_.file_stack.end()) {
-    fail(file_node, fmt::format("subsystem '{}' includes itself: {} is already being loaded", name,
-                                child_file));
+  // Resolved, so that a link back to a file being loaded (`loop -> .`, then
+  // `subsystem: loop/self.yaml`) is the cycle it is and not an endless nesting.
+  const std::string identity = file_identity(child_file);
+  const auto ancestor =
+      std::find(context_.canonical_stack.begin(), context_.canonical_stack.end(), identity);
+  if (ancestor != context_.canonical_stack.end()) {
+    const std::string& ancestor_file =
+        context_.file_stack[static_cast<std::size_t>(ancestor - context_.canonical_stack.begin())];
+    fail(file_node,
+         fmt::format("subsystem '{}' includes itself: {} is already being loaded{}", name,
+                     child_file,
+                     ancestor_file == child_file ? "" : fmt::format(" (as {})", ancestor_file)));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(file_node, fmt::format("cannot open the subsystem file '{}'", child_file));
-  std::ostringstream text;
-  text << in.rdbuf();
-  const YAML::Node root = parse_yaml(text.str(), child_file,
+  const std::size_t level = context_.file_stack.size();  // the top-level netlist is level 0
+  if (level > kMaxSubsystemNesting) {
+    std::vector<std::string> links = context_.file_stack;
+    links.push_back(child_file);
+    fail(file_node, fmt::format("subsystem '{}' would be nested {} levels deep, more than the "
+                                "limit of {}: {}",
+                                name, level, kMaxSubsystemNesting, chain_text(links)));
+  }
+  const std::string text = read_yaml_text(child_file, "subsystem", where(file_node));
+  const YAML::Node root = parse_yaml(text, child_file,
                                      fmt::format("\n  in subsystem '{}{}' instantiated at {}",
                                                  prefix_, name, where(key).to_string()));
   // The instance's parameters are evaluated here, in the instantiating file.
@@ -896,21 +1044,38 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
     context_.consumed_overrides.insert(override_key);
   }
   context_.file_stack.push_back(child_file);
-  Loader child(child_file, text.str(), context_, qualified + ".");
+  context_.canonical_stack.push_back(identity);
+  Loader child(child_file, text, context_, qualified + ".");
   try {
     child.load_subsystem(root, values, where(key));
   } catch (const ModelError& error) {
     throw ModelError(error.where(),
-                     fmt::format("{}\n  in subsystem '{}' ({}) instantiated at {}", error.message(),
-                                 qualified, child_file, where(key).to_string()));
+                     error.message() + enclosing_subsystem_line(level, qualified, child_file, key));
   } catch (const YAML::Exception& error) {
     throw ModelError(SourceLocation{child_file, error.mark.line + 1, error.mark.column + 1},
-                     fmt::format("unexpected YAML structure: {}\n  in subsystem '{}' instantiated "
-                                 "at {}",
-                                 error.msg, qualified, where(key).to_string()));
+                     "unexpected YAML structure: " + error.msg +
+                         enclosing_subsystem_line(level, qualified, child_file, key));
   }
   context_.file_stack.pop_back();
+  context_.canonical_stack.pop_back();
   scope_.subsystems[name] = std::make_unique<Scope>(child.take_scope());
+}
+
+std::string Loader::enclosing_subsystem_line(std::size_t level, const std::string& qualified,
+                                             const std::string& child_file, const YAML::Node& key) {
+  // The innermost level an error passes first; the levels between the innermost and the
+  // outermost few are summed up in one line.
+  if (context_.failed_level == 0) context_.failed_level = level;
+  const std::size_t innermost = context_.failed_level;
+  if (level + kShownEnclosingSubsystems > innermost || level <= kShownEnclosingSubsystems) {
+    return fmt::format("\n  in subsystem '{}' ({}) instantiated at {}", shown_instance(qualified),
+                       child_file, where(key).to_string());
+  }
+  if (level + kShownEnclosingSubsystems == innermost) {
+    return fmt::format("\n  ... in {} more enclosing subsystems",
+                       innermost - 2 * kShownEnclosingSubsystems);
+  }
+  return "";
 }
 
 void Loader::check_overrides_consumed(const Model& model) {
@@ -979,6 +1144,7 @@ void Loader::load_connections(const YAML::Node& node, Model& model) {
   if (!node.IsSequence()) fail(node, "'connections:' must be a list of nets, e.g. - [a.p, b.p]");
   std::map<std::pair<int, int>, std::pair<SourceLocation, std::size_t>> used;  // -> where, net
   for (const YAML::Node& net_node : node) {
+    stop_if_interrupted(file_);
     if (!net_node.IsSequence() || net_node.size() < 2) {
       fail(net_node, "a net must be a list of at least two ports, e.g. [orifice.b, volume.a]");
     }
@@ -1174,6 +1340,7 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
   }
   std::set<std::string> names;
   for (const auto& [name, target] : requests) {
+    stop_if_interrupted(file_);
     if (!names.insert(name).second) fail(target, fmt::format("duplicate output name '{}'", name));
     model.outputs.push_back(resolve_output(name, target));
   }
@@ -1257,15 +1424,21 @@ double Loader::real_setting(const YAML::Node& node, const std::string& key,
                             const std::string& unit) {
   const YAML::Node value = node[key];
   if (!value.IsScalar()) fail(value, fmt::format("simulation '{}' must be a value", key));
-  const ValueSource source = value_source(value);
-  const std::string context = fmt::format("simulation '{}'", key);
+  return value_in_unit(value_source(value), fmt::format("simulation '{}'", key), unit);
+}
+
+double Loader::value_in_unit(const ValueSource& source, const std::string& context,
+                             const std::string& unit) {
   const Quantity q = evaluate(source, context);
   const Quantity expected = parse_unit(unit);
   if (q.dimension != expected.dimension &&
       !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-    throw ModelError(source.where, fmt::format("{}: '{}' has dimension {} but {} was expected{}",
-                                               context, source.text, q.dimension.to_string(), unit,
-                                               parameters_.override_note(source.text)));
+    throw ModelError(
+        source.where,
+        fmt::format("{}: '{}' has dimension {} but {} ({}) was "
+                    "expected{}",
+                    context, shown(source.text), q.dimension.to_string(), unit.empty() ? "1" : unit,
+                    expected.dimension.to_string(), parameters_.override_note(source.text)));
   }
   return q.value;
 }
@@ -1299,10 +1472,19 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         settings.initial_step = real_setting(node, key, "s");
         if (!(settings.initial_step > 0)) fail(it->second, "initial_step must be > 0");
       } else if (key == "max_steps") {
-        const double steps = real_setting(node, key, "1");
-        if (!(steps >= 1 && steps == std::floor(steps)))
-          fail(it->second, "max_steps must be a positive integer");
-        settings.max_steps = static_cast<long long>(steps);
+        settings.max_steps = integer_setting(node, key, 1);
+      } else if (key == "max_rows") {
+        settings.max_rows = static_cast<double>(integer_setting(node, key, 1));
+      } else if (key == "on_violation") {
+        const std::string policy = it->second.IsScalar() ? it->second.Scalar() : "";
+        if (policy != "warn" && policy != "error") {
+          fail(it->second,
+               fmt::format("on_violation must be 'warn' (report each variable that leaves its "
+                           "physical range, and go on) or 'error' (stop the run there){}",
+                           policy.empty() ? "" : fmt::format(", not '{}'", shown(policy))));
+        }
+        settings.on_violation =
+            policy == "error" ? ViolationPolicy::kError : ViolationPolicy::kWarn;
       } else if (key == "start") {
         const std::string start = it->second.Scalar();
         if (start != "given" && start != "equilibrium" && start != "settle") {
@@ -1329,13 +1511,15 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
         fail(it->first,
              fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
                          "output_interval, rtol, atol, max_step, initial_step, max_wall, "
-                         "max_steps, linear_solver, start, settle_time, settle_damping)",
+                         "max_steps, max_rows, on_violation, linear_solver, start, settle_time, "
+                         "settle_damping)",
                          key));
       }
     }
   }
   if (options_.t_end) settings.t_end = *options_.t_end;
   if (options_.max_wall) settings.max_wall = *options_.max_wall;
+  if (options_.strict) settings.on_violation = ViolationPolicy::kError;
   if (!(settings.t_end > settings.t_start)) {
     // Point at the value that was given last: --t-end, else t_end, else t_start.
     SourceLocation location{file_, 0, 0};
@@ -1352,6 +1536,50 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
   }
   if (settings.output_interval == 0.0)
     settings.output_interval = (settings.t_end - settings.t_start) / 500.0;
+  check_row_count(node, settings);
+}
+
+long long Loader::integer_setting(const YAML::Node& node, const std::string& key,
+                                  long long lowest) {
+  const double value = real_setting(node, key, "1");
+  std::string problem = integer_problem(value);
+  if (problem.empty() && value < static_cast<double>(lowest)) {
+    problem = fmt::format("{:g} is less than {}", value, lowest);
+  }
+  if (!problem.empty()) {
+    throw ModelError(
+        value_source(node[key]).where,
+        fmt::format("simulation '{}' must be a whole number from {} to {:.0f}: {}{}", key, lowest,
+                    kLargestExactInteger, problem, parameters_.override_note(node[key].Scalar())));
+  }
+  return static_cast<long long>(value);
+}
+
+void Loader::check_row_count(const YAML::Node& node, const SimulationSettings& settings) {
+  const double rows = (settings.t_end - settings.t_start) / settings.output_interval + 1.0;
+  if (rows <= settings.max_rows) return;
+  // Blamed: the value given last of those that set the count. Without an output_interval
+  // there are 501 rows, too many only for a max_rows below that.
+  SourceLocation location{file_, 0, 0};
+  std::string given;
+  if (options_.t_end) {
+    location.file = fmt::format("--t-end {:g} s", *options_.t_end);
+  } else if (node && node["output_interval"]) {
+    location = value_source(node["output_interval"]).where;
+    given = node["output_interval"].Scalar();
+  } else if (node && node["max_rows"]) {
+    location = value_source(node["max_rows"]).where;
+    given = node["max_rows"].Scalar();
+  }
+  const std::string count =
+      std::isfinite(rows) ? fmt::format("{:.4g}", rows) : std::string("more than 1e308");
+  throw ModelError(
+      location, fmt::format("the run would write {} output rows ((t_end {:g} s - t_start {:g} s) "
+                            "/ output_interval {:g} s + 1), more than max_rows ({:.0f}): "
+                            "raise output_interval, shorten the run or raise "
+                            "simulation.max_rows{}",
+                            count, settings.t_end, settings.t_start, settings.output_interval,
+                            settings.max_rows, parameters_.override_note(given)));
 }
 
 }  // namespace
@@ -1360,7 +1588,7 @@ Model load_model_from_string(const std::string& text, const std::string& path,
                              const LoadOptions& options) {
   const YAML::Node root = parse_yaml(text, path);
   Model model;
-  LoadContext context{options, model, {}, {}, {path}};
+  LoadContext context{options, model, {}, {}, {path}, {file_identity(path)}, 0};
   Loader loader(path, text, context, "");
   try {
     loader.load(root);
@@ -1372,11 +1600,8 @@ Model load_model_from_string(const std::string& text, const std::string& path,
 }
 
 Model load_model(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(SourceLocation{path, 0, 0}, "cannot open the netlist file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_model_from_string(text.str(), path, options);
+  return load_model_from_string(read_yaml_text(path, "netlist", SourceLocation{path, 0, 0}), path,
+                                options);
 }
 
 }  // namespace hpsim

@@ -197,13 +197,13 @@ TEST(Expression, SyntaxErrorsWithColumns) {
 }
 
 TEST(Expression, NonFiniteValues) {
-  expect_error("1/0", "expression evaluates to a non-finite value", 1);
-  expect_error("1 m / $zero", "non-finite", 4);
-  expect_error("1/(1/0)", "non-finite", 4);  // caught where it happens, not hidden later
-  expect_error("log(0)", "non-finite", 0);
-  expect_error("sqrt(-1)", "non-finite", 0);
-  expect_error("10^400", "non-finite", 2);
-  expect_error("1e300 * 1e300", "non-finite", 6);
+  expect_error("1/0", "division by zero: 1 / 0", 1);
+  expect_error("1 m / $zero", "division by zero: 1 m / 0", 4);
+  expect_error("1/(1/0)", "division by zero", 4);  // caught where it happens, not hidden later
+  expect_error("log(0)", "log(0) is not finite (-inf)", 0);
+  expect_error("sqrt(-1)", "sqrt(-1) is not a number (NaN)", 0);
+  expect_error("10^400", "10^400 overflows: it is about 1e+400", 2);
+  expect_error("1e300 * 1e300", "1e+300 * 1e+300 overflows: it is about 1e+600", 6);
 }
 
 TEST(Expression, DeepNestingIsAnErrorNotACrash) {

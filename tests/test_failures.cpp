@@ -132,7 +132,7 @@ components:
 connections:
   - [supply.a, orifice.a]
   - [orifice.b, chamber.a]
-simulation: {t_end: 1000 s, output_interval: 1 us, rtol: 1e-12, max_wall: 0.1 s}
+simulation: {t_end: 1000 s, output_interval: 1 us, max_rows: 2e9, rtol: 1e-12, max_wall: 0.1 s}
 )");
   EXPECT_NE(message.find("wall-time limit of 0.1 s reached"), std::string::npos) << message;
 }

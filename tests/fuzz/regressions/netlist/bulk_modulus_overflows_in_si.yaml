@@ -1,0 +1,6 @@
+components:
+  ground: {type: translational.ground}
+  body: {type: translational.mass, mass: 1 kg}
+connections:
+  - [ground.p, body.p]
+fluid: {bulk_modulus: 1e308 GPa}

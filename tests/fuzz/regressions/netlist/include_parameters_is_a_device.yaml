@@ -1,0 +1,6 @@
+include_parameters: /dev/zero
+components:
+  ground: {type: translational.ground}
+  body: {type: translational.mass, mass: 1 kg}
+connections:
+  - [ground.p, body.p]

@@ -1,0 +1,5 @@
+components:
+  ground: {type: translational.ground}
+  body: {type: translational.mass, mass: sqrt(-1) kg}
+connections:
+  - [ground.p, body.p]

@@ -1,0 +1,2 @@
+components:
+  s: {subsystem: ../quarter_car}
