@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <numeric>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "framework/describe.hpp"
 #include "framework/expression.hpp"
@@ -155,6 +155,7 @@ struct ValueSource {
 std::vector<std::string> referenced_parameters(const std::string& text) {
   static const std::regex pattern(R"(\$([A-Za-z_][A-Za-z0-9_.]*))");
   std::vector<std::string> names;
+  if (!expression_has_references(text)) return names;  // most values: no regex needed
   for (auto it = std::sregex_iterator(text.begin(), text.end(), pattern);
        it != std::sregex_iterator(); ++it) {
     names.push_back((*it)[1].str());
@@ -1218,8 +1219,14 @@ void Loader::merge_nets_across_files(Model& model) {
   // one net: union-find over the nets, by port.
   std::vector<int> parent(model.nets.size());
   std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> root = [&](int n) {
-    return parent[n] == n ? n : parent[n] = root(parent[n]);
+  // Iterative, with path compression: a chain of subsystems links their nets one after
+  // another into a tree as deep as the chain, which a recursive find would follow on the
+  // call stack.
+  const auto root = [&](int n) {
+    int top = n;
+    while (parent[top] != top) top = parent[top];
+    while (parent[n] != top) n = std::exchange(parent[n], top);
+    return top;
   };
   std::map<std::pair<int, int>, int> net_of_port;
   for (std::size_t n = 0; n < model.nets.size(); ++n) {

@@ -4,6 +4,7 @@
 // on SIGINT and SIGTERM.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -159,6 +160,62 @@ TEST_F(HostileFiles, SubsystemsNestedToTheLimitLoad) {
   const Model model = load_model(nested_subsystems(256).string());
   ASSERT_EQ(model.components.size(), 2u);
   EXPECT_EQ(model.components[1].name.size(), std::string("top").size() + 255 * 6 + 2);
+}
+
+// Enough for loading a small model, a recursion as deep as the input aside; the
+// sanitizers make every frame larger.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kSmallStackBytes = std::size_t{1} << 20;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kSmallStackBytes = std::size_t{1} << 20;
+#else
+constexpr std::size_t kSmallStackBytes = std::size_t{96} << 10;
+#endif
+#else
+constexpr std::size_t kSmallStackBytes = std::size_t{96} << 10;
+#endif
+
+// Runs `work` on a thread with a small stack, so that a recursion as deep as its input
+// overflows it at a size a test can afford.
+void on_small_stack(const std::function<void()>& work) {
+  pthread_attr_t attributes;
+  pthread_attr_init(&attributes);
+  pthread_attr_setstacksize(&attributes, kSmallStackBytes);
+  pthread_t thread;
+  auto body = [](void* argument) -> void* {
+    (*static_cast<const std::function<void()>*>(argument))();
+    return nullptr;
+  };
+  ASSERT_EQ(pthread_create(&thread, &attributes, body, const_cast<std::function<void()>*>(&work)),
+            0);
+  pthread_join(thread, nullptr);
+  pthread_attr_destroy(&attributes);
+}
+
+TEST_F(HostileFiles, AChainOfSubsystemPortsMergesItsNetsWithoutRecursion) {
+  // Each link's own net, then the net joining it to the next: merged through a union-find
+  // whose recursive find went as deep as the chain.
+  write("link.yaml", R"(ports: {a: m.p, b: m.p}
+components:
+  m: {type: translational.mass, mass: 1 kg}
+  n: {type: translational.mass, mass: 1 kg}
+connections:
+  - [m.p, n.p]
+)");
+  constexpr int kLinks = 5000;
+  std::string top = "components:\n  ground: {type: translational.ground}\n";
+  std::string nets = "connections:\n  - [ground.p, l0.a]\n";
+  for (int i = 0; i < kLinks; ++i) {
+    top += "  l" + std::to_string(i) + ": {subsystem: link.yaml}\n";
+    if (i + 1 < kLinks) {
+      nets += "  - [l" + std::to_string(i) + ".b, l" + std::to_string(i + 1) + ".a]\n";
+    }
+  }
+  const fs::path model = write("model.yaml", top + nets);
+  std::size_t nets_loaded = 0;
+  on_small_stack([&] { nets_loaded = load_model(model.string()).nets.size(); });
+  EXPECT_EQ(nets_loaded, 1u);
 }
 
 TEST_F(HostileFiles, ASubsystemThatIncludesItselfThroughALinkIsACycle) {
