@@ -337,6 +337,10 @@ class Loader {
   double real_setting(const YAML::Node& node, const std::string& key, const std::string& unit);
   // A whole-number setting, at least `lowest`.
   long long integer_setting(const YAML::Node& node, const std::string& key, long long lowest);
+  // Where errors about --t-end are located.
+  SourceLocation t_end_option() const {
+    return SourceLocation{fmt::format("--t-end {:g} s", *options_.t_end), 0, 0};
+  }
   // Refuses settings that would write more rows than settings.max_rows.
   void check_row_count(const YAML::Node& node, const SimulationSettings& settings);
 
@@ -1531,7 +1535,7 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
     // Point at the value that was given last: --t-end, else t_end, else t_start.
     SourceLocation location{file_, 0, 0};
     if (options_.t_end) {
-      location.file = fmt::format("--t-end {:g} s", *options_.t_end);
+      location = t_end_option();
     } else if (node && node["t_end"]) {
       location = where(node["t_end"]);
     } else if (node && node["t_start"]) {
@@ -1565,12 +1569,13 @@ long long Loader::integer_setting(const YAML::Node& node, const std::string& key
 void Loader::check_row_count(const YAML::Node& node, const SimulationSettings& settings) {
   const double rows = (settings.t_end - settings.t_start) / settings.output_interval + 1.0;
   if (rows <= settings.max_rows) return;
-  // Blamed: the value given last of those that set the count. Without an output_interval
-  // there are 501 rows, too many only for a max_rows below that.
+  // Blamed: --t-end, which overrides the netlist, else the output_interval that sets the
+  // spacing. Without an output_interval there are 501 rows, too many only for a max_rows
+  // below that.
   SourceLocation location{file_, 0, 0};
   std::string given;
   if (options_.t_end) {
-    location.file = fmt::format("--t-end {:g} s", *options_.t_end);
+    location = t_end_option();
   } else if (node && node["output_interval"]) {
     location = value_source(node["output_interval"]).where;
     given = node["output_interval"].Scalar();
