@@ -511,6 +511,7 @@ class NetlistParameterReader final : public ParameterReader {
         value.real = real_value(*source, spec, context);
         break;
       case ParameterKind::kInteger: {
+        require_scalar(*source, context, "an integer");
         const Quantity q = loader_.evaluate(*source, context);
         const std::string problem =
             q.dimension.dimensionless()
@@ -591,11 +592,17 @@ class NetlistParameterReader final : public ParameterReader {
 
   double real_value(const ValueSource& source, const ParameterSpec& spec,
                     const std::string& context) {
-    if (!source.from_override && !source.node.IsScalar()) {
-      throw ModelError(source.where, fmt::format("{}: expected a value in {}", context,
-                                                 spec.unit.empty() ? "1" : spec.unit));
-    }
+    require_scalar(source, context,
+                   fmt::format("a value in {}", spec.unit.empty() ? "1" : spec.unit));
     return loader_.value_in_unit(source, context, spec.unit);
+  }
+
+  // A list or map where one value belongs is an error here, not an empty expression.
+  static void require_scalar(const ValueSource& source, const std::string& context,
+                             const std::string& expected) {
+    if (!source.from_override && !source.node.IsScalar()) {
+      throw ModelError(source.where, fmt::format("{}: expected {}", context, expected));
+    }
   }
 
   std::vector<double> list_value(const ValueSource& source, const ParameterSpec& spec,

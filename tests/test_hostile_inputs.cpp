@@ -293,6 +293,7 @@ TEST(HostileInputs, IntegerParametersAreWholeNumbersInRange) {
                {expected + "1e30': 1e+30 is beyond the largest integer that is exact"});
   expect_error(chamber("2.5"), 2, 52, {expected + "2.5': 2.5 is not a whole number"});
   expect_error(chamber("3 m"), 2, 52, {expected + "3 m': it has dimension m"});
+  expect_error(chamber("[1, 2]"), 2, 52, {"parameter 'ports': expected an integer"});
   expect_error(chamber("123456789"), 2, 52,
                {"value 123456789 is out of bounds: must be in [1, 8]"});
 }
