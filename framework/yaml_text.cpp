@@ -82,10 +82,11 @@ std::string read_yaml_text(const std::string& path, const std::string& what,
                            const SourceLocation& named_at) {
   // stat() first: opening a FIFO would block until a writer came, and /dev/zero would
   // never end.
+  const auto cannot = [&](const char* verb) {
+    return ModelError(named_at, fmt::format("cannot {} the {} file '{}'", verb, what, path));
+  };
   struct stat status {};
-  if (::stat(path.c_str(), &status) != 0) {
-    throw ModelError(named_at, fmt::format("cannot open the {} file '{}'", what, path));
-  }
+  if (::stat(path.c_str(), &status) != 0) throw cannot("open");
   if (!S_ISREG(status.st_mode)) {
     throw ModelError(named_at, fmt::format("the {} file '{}' is not a regular file (a directory, "
                                            "a device or a FIFO)",
@@ -100,7 +101,7 @@ std::string read_yaml_text(const std::string& path, const std::string& what,
     throw too_large(fmt::format("is {}, more than", size_text(stated_size)));
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(named_at, fmt::format("cannot open the {} file '{}'", what, path));
+  if (!in) throw cannot("open");
   // The size stat() gave can be wrong (a file still growing, a /proc file), so the limit
   // is kept while reading too.
   std::string text;
@@ -112,7 +113,7 @@ std::string read_yaml_text(const std::string& path, const std::string& what,
     text.append(piece.data(), static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxYamlFileBytes) throw too_large("grew while it was read past");
   }
-  if (in.bad()) throw ModelError(named_at, fmt::format("cannot read the {} file '{}'", what, path));
+  if (in.bad()) throw cannot("read");
   return text;
 }
 
