@@ -101,6 +101,10 @@ void process_case(const Study& study, const StudyCase& study_case, const std::st
     }
   }
   const CaseResult result = run_case(study, study_case, directory);
+  if (!result.warnings.empty()) {
+    progress.note(fmt::format("case {}: warning: {} (cases/{}/warnings.txt)", study_case.name,
+                              result.warnings.front(), study_case.name));
+  }
   progress.finished(
       study_case.name, result.ok, result.error,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -126,6 +130,7 @@ int run_batch(const BatchOptions& options) {
   Study study = load_study(options.study);
   throw_if_interrupted("while loading the study");
   if (options.max_wall > 0.0) study.max_wall = options.max_wall;
+  study.strict = options.strict;
   const std::vector<StudyCase> all = study.cases();
   const std::string directory =
       options.output_directory.empty() ? study.name + "_results" : options.output_directory;

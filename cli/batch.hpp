@@ -14,6 +14,7 @@ struct BatchOptions {
   int shard_count = 0;
   bool resume = false;    // keep cases whose metrics are complete
   double max_wall = 0.0;  // s per case; 0: the study's setting or none
+  bool strict = false;    // a physical-range violation fails its case
 };
 
 // Returns the exit status: 0 when every case of this process's share succeeded.

@@ -114,11 +114,24 @@ LoadOptions make_options(const std::vector<std::string>& settings, const std::st
   return options;
 }
 
+void warn(const std::string& message) { std::cerr << "hpsim: warning: " << message << "\n"; }
+
+// Prints, as they come, the warnings of a run: physical ranges left (on_violation: warn).
+class WarningPrinter final : public hpsim::RunMonitor {
+ public:
+  void warning(const std::string& message) override { warn(message); }
+};
+
+void warn_about_unconnected_ports(const hpsim::System& system) {
+  for (const std::string& message : system.unconnected_port_warnings()) warn(message);
+}
+
 int command_run(const std::string& model_path, std::string output_path, const LoadOptions& options,
                 bool quiet, bool metrics, const std::string& metrics_from) {
   const auto start = std::chrono::steady_clock::now();
   const hpsim::Model model = hpsim::load_model(model_path, options);
   hpsim::System system(model);
+  warn_about_unconnected_ports(system);
   if (output_path.empty()) output_path = model.name + ".csv";
   double from = model.settings.t_start;
   if (!metrics_from.empty()) {
@@ -131,8 +144,19 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
   hpsim::check_metrics_window(from, model.settings.t_end, "--metrics-from");
   hpsim::CsvRecorder recorder(output_path, model.outputs);
   hpsim::MetricsRecorder statistics(model.outputs.size(), from, &recorder);
-  const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, statistics);
+  WarningPrinter printer;
+  const hpsim::SolverStatistics stats =
+      hpsim::simulate(system, model.settings, statistics, &printer);
   recorder.commit();
+  const std::vector<std::string> warnings = hpsim::summarize_warnings(stats);
+  for (std::size_t i = 0; i < warnings.size(); ++i) {
+    // The first line says what follows; the indented ones belong to it.
+    if (i == 0 || warnings[i].front() != ' ') {
+      warn(warnings[i]);
+    } else {
+      std::cerr << warnings[i] << "\n";
+    }
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {
@@ -161,6 +185,7 @@ int command_check(const std::string& model_path, const LoadOptions& options) {
   const hpsim::System system(model);
   // A signal during the last steps of assembly must not end in "ok" and exit 0.
   hpsim::throw_if_interrupted("while checking " + model_path);
+  warn_about_unconnected_ports(system);
   int differential = 0;
   for (double flag : system.differential()) differential += flag > 0.5 ? 1 : 0;
   std::cout << fmt::format(
@@ -464,7 +489,10 @@ int main(int argc, char** argv) {
   std::string max_wall;
   run->add_option("--max-wall", max_wall,
                   "stop with an error after this much wall time, e.g. '60 s'");
-  run->add_flag("-q,--quiet", quiet, "print nothing on success");
+  run->add_flag("-q,--quiet", quiet, "print nothing on success (warnings still go to stderr)");
+  bool strict = false;
+  run->add_flag("--strict", strict,
+                "a variable leaving its physical range stops the run (on_violation: error)");
   bool metrics = false;
   std::string metrics_from;
   run->add_flag("--metrics", metrics, "print RMS, mean, min, max and peak-to-peak of each output");
@@ -513,6 +541,8 @@ int main(int argc, char** argv) {
   batch->add_option("-o,--output", batch_options.output_directory,
                     "results folder (default: <study>_results)");
   batch->add_option("--shard", shard, "run only shard k of N (k/N), for job arrays; then `merge`");
+  batch->add_flag("--strict", batch_options.strict,
+                  "a variable leaving its physical range fails its case (on_violation: error)");
   batch->add_flag("--resume", batch_options.resume,
                   "keep the cases whose results are complete (an interrupted batch goes on)");
   std::string batch_max_wall;
@@ -611,9 +641,11 @@ int main(int argc, char** argv) {
 
   try {
     for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
-    if (run->parsed())
-      return command_run(model_path, output_path, make_options(settings, t_end, max_wall), quiet,
-                         metrics, metrics_from);
+    if (run->parsed()) {
+      LoadOptions options = make_options(settings, t_end, max_wall);
+      options.strict = strict;
+      return command_run(model_path, output_path, options, quiet, metrics, metrics_from);
+    }
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {

@@ -1,6 +1,7 @@
 #include "framework/study.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -599,6 +600,7 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     options.overrides = study_case.overrides;
     options.t_end = study.t_end;
     if (study.max_wall > 0.0) options.max_wall = study.max_wall;
+    options.strict = study.strict;
     const Model model = load_model(study.model_path(study.variants[study_case.variant]), options);
     check_metrics_before_run(study, model);
     System system(model);
@@ -615,8 +617,16 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     Both both;
     both.first = &csv;
     both.second = &memory;
-    simulate(system, model.settings, both);
+    const SolverStatistics statistics = simulate(system, model.settings, both);
     csv.commit();
+    result.warnings = summarize_warnings(statistics);
+    // Written before metrics.csv, which is what marks the case complete.
+    if (result.warnings.empty()) {
+      remove_file(folder / "warnings.txt");
+    } else {
+      write_file_atomically((folder / "warnings.txt").string(),
+                            fmt::format("{}\n", fmt::join(result.warnings, "\n")));
+    }
     std::string text = "metric,unit,value\n";
     for (const MetricSpec& metric : study.metrics) {
       const double value = compute(metric, model, memory, study.metrics_from);
@@ -715,6 +725,12 @@ std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_c
     }
   }
   CaseResult result;
+  if (const std::optional<std::string> warnings = read_text(folder / "warnings.txt")) {
+    if (!complete(*warnings)) return damaged(folder / "warnings.txt", 0, kCutShort);
+    std::istringstream warning_lines(*warnings);
+    for (std::string warning; std::getline(warning_lines, warning);)
+      result.warnings.push_back(warning);
+  }
   for (const MetricSpec& metric : study.metrics) {
     auto found = by_name.find(metric.name);
     if (found == by_name.end()) return std::nullopt;  // written by another version of the study
@@ -736,6 +752,7 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
   std::vector<int> counts(sums.size(), 0);
   std::vector<std::string> units(metrics, "");
   std::vector<std::string> problems;
+  std::vector<std::string> warned;  // "case: warning" for the summary's note
   for (const StudyCase& study_case : cases) {
     throw_if_interrupted("while reading the case results");
     // The first usable result: a damaged one in one folder may be complete in another.
@@ -757,6 +774,10 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
     if (!result->ok) {
       problems.push_back(fmt::format("{}: failed: {}", study_case.name, result->error));
       continue;
+    }
+    for (const std::string& warning : result->warnings) {
+      warned.push_back(
+          fmt::format("{}: {}", study_case.name, warning.substr(warning.find_first_not_of(' '))));
     }
     const int slot = study_case.point * variants + study_case.variant;
     for (std::size_t m = 0; m < metrics; ++m) {
@@ -837,6 +858,12 @@ int write_summary(const Study& study, const std::vector<std::string>& directorie
       }
       markdown += "\n";
     }
+  }
+  if (!warned.empty()) {
+    markdown +=
+        "\n## Physical-range warnings\n\nThese cases ran to the end, but variables left their "
+        "physical range (or components counted incidents); their numbers above are suspect.\n\n";
+    for (const std::string& warning : warned) markdown += "- " + warning + "\n";
   }
   if (!problems.empty()) {
     markdown += "\n## Cases without results\n\n";

@@ -60,6 +60,7 @@ struct Study {
   std::optional<double> t_end;
   double metrics_from = 0.0;
   double max_wall = 0.0;  // s of wall time per case; 0: no limit
+  bool strict = false;    // `batch --strict`: a physical-range violation fails its case
 
   // Both throw std::length_error past kMaxCases (load_study refuses such studies).
   std::vector<StudyCase> cases() const;
@@ -85,6 +86,8 @@ struct CaseResult {
   std::string error;
   std::vector<double> values;  // one per metric
   std::vector<std::string> units;
+  // Physical-range violations and incidents of a run that completed (warnings.txt).
+  std::vector<std::string> warnings;
 };
 
 // DIR/cases/<name>

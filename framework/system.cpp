@@ -159,6 +159,22 @@ void System::find_unconnected_ports() {
   }
 }
 
+std::vector<std::string> System::unconnected_port_warnings() const {
+  std::vector<std::string> warnings;
+  for (const UnconnectedPort& open : unconnected_) {
+    const ComponentInstance& instance = model_.components[open.component];
+    const PortSpec& port = instance.component->declaration().ports[open.port];
+    const std::string what =
+        port.direction == PortDirection::kInput
+            ? "it reads 0"
+            : fmt::format("its {} is zero", domain_info(port.domain).through_name);
+    warnings.push_back(fmt::format("{}: {}: port '{}' is connected to nothing ({})",
+                                   instance.location.to_string(), component_label(open.component),
+                                   port.name, what));
+  }
+  return warnings;
+}
+
 bool System::same_modes(int component, const std::vector<double>& modes) const {
   const Slot& slot = slots_[component];
   const auto count =

@@ -109,6 +109,9 @@ class System {
 
   // Ports that no connection names and that are not optional (see Builder::optional_port).
   const std::vector<UnconnectedPort>& unconnected_ports() const { return unconnected_; }
+  // One warning per unconnected port: "file:line:col: component 'spring' (translational.
+  // spring): port 'b' is connected to nothing (its force is zero)".
+  std::vector<std::string> unconnected_port_warnings() const;
   // Incident counters (Builder::incident_counter) and their values now.
   struct Incident {
     int component = -1;

@@ -155,8 +155,8 @@ std::string hint_for(int flag) {
   }
 }
 
-// How far `value` lies outside `range` (its bounds widened by its tolerance); a NaN is
-// outside by infinity, a value inside gives a negative number.
+// How far `value` lies outside `range` (its bounds widened by its tolerance), >= 0; a
+// value inside gives minus its distance to the nearer bound; a NaN is outside by infinity.
 double distance_outside(const RangeSpec& range, double value) {
   if (std::isnan(value)) return kInfinity;
   const Bounds& bounds = range.bounds;
@@ -168,7 +168,7 @@ double distance_outside(const RangeSpec& range, double value) {
     return std::max(lowest - value, at_open_bound);
   if (value > highest || (bounds.upper_open && range.tolerance == 0.0 && value == highest))
     return std::max(value - highest, at_open_bound);
-  return -1.0;
+  return -std::min(value - lowest, highest - value);
 }
 
 std::string bounds_text(const RangeSpec& range, const std::string& unit) {
@@ -463,13 +463,25 @@ class Integrator {
     if (checks.empty()) return;
     range_values_.resize(checks.size());
     system_.range_values(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_), range_values_.data());
+    distances_.resize(checks.size());
+    const bool compare = previous_distances_.size() == checks.size();
     for (std::size_t k = 0; k < checks.size(); ++k) {
-      const double distance = distance_outside(checks[k].range, range_values_[k]);
-      if (distance >= 0.0) record_violation(k, t, range_values_[k], distance);
+      distances_[k] = distance_outside(checks[k].range, range_values_[k]);
+      if (distances_[k] < 0.0) continue;
+      // Where the bound was crossed, between the last check inside and this one.
+      double crossing = t;
+      if (compare && previous_distances_[k] < 0.0 && std::isfinite(distances_[k])) {
+        crossing = previous_check_time_ + (t - previous_check_time_) * -previous_distances_[k] /
+                                              (distances_[k] - previous_distances_[k]);
+      }
+      record_violation(k, t, range_values_[k], distances_[k], crossing);
     }
+    previous_distances_.swap(distances_);
+    previous_check_time_ = t;
   }
 
-  void record_violation(std::size_t check_index, double t, double value, double distance) {
+  void record_violation(std::size_t check_index, double t, double value, double distance,
+                        double crossing) {
     int& index = first_violation_[check_index];
     if (index >= 0) {
       RangeViolation& seen = violations_[index];
@@ -493,6 +505,7 @@ class Integrator {
     violation.bounds = bounds_text(check.range, violation.unit);
     violation.description = check.range.description;
     violation.time = violation.worst_time = t;
+    violation.crossing_time = crossing;
     violation.value = violation.worst_value = value;
     violation.steps = 1;
     if (settings_.on_violation == ViolationPolicy::kError) {
@@ -746,6 +759,8 @@ class Integrator {
   int events_at_instant_ = 0;
   double last_event_time_ = -kInfinity;
   std::vector<double> range_values_;
+  std::vector<double> distances_, previous_distances_;  // distance_outside() per check
+  double previous_check_time_ = 0.0;
   std::vector<int> first_violation_;  // per range check: index into violations_, or -1
   std::vector<RangeViolation> violations_;
   std::vector<double> worst_distance_;
@@ -757,10 +772,35 @@ class Integrator {
 std::string RangeViolation::message() const {
   const std::string where = location.line > 0 ? location.to_string() + ": " : "";
   const std::string unit_suffix = unit.empty() || unit == "1" ? "" : " " + unit;
+  const std::string crossed =
+      crossing_time < time ? fmt::format(" (it crossed the bound near t = {:.6g} s)", crossing_time)
+                           : "";
   return fmt::format(
-      "{}component '{}' ({}): at t = {:.9g} s {} = {:.6g}{} left its physical "
-      "range {} ({})",
-      where, component, type, time, subject, value, unit_suffix, bounds, description);
+      "{}component '{}' ({}): at t = {:.9g} s {} = {:.6g}{} left its physical range {}{} ({})",
+      where, component, type, time, subject, value, unit_suffix, bounds, crossed, description);
+}
+
+std::vector<std::string> summarize_warnings(const SolverStatistics& statistics) {
+  std::vector<std::string> lines;
+  if (!statistics.violations.empty()) {
+    lines.push_back(fmt::format(
+        "{} variable{} left {} physical range (on_violation: warn):", statistics.violations.size(),
+        statistics.violations.size() == 1 ? "" : "s",
+        statistics.violations.size() == 1 ? "its" : "their"));
+  }
+  for (const RangeViolation& v : statistics.violations) {
+    const std::string unit = v.unit.empty() || v.unit == "1" ? "" : " " + v.unit;
+    lines.push_back(fmt::format(
+        "  component '{}' ({}) {}: first at t = {:.6g} s ({:.6g}{}), farthest at t = {:.6g} s "
+        "({:.6g}{}), outside on {} accepted step{}; range {}",
+        v.component, v.type, v.subject, v.time, v.value, unit, v.worst_time, v.worst_value, unit,
+        v.steps, v.steps == 1 ? "" : "s", v.bounds));
+  }
+  for (const Incident& incident : statistics.incidents) {
+    lines.push_back(fmt::format("component '{}': {} = {:g} ({})", incident.component, incident.name,
+                                incident.count, incident.description));
+  }
+  return lines;
 }
 
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink,

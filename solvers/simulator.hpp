@@ -28,7 +28,8 @@ struct RangeViolation {
   std::string unit;
   std::string bounds;  // "> 0 Pa"
   std::string description;
-  double time = 0.0, value = 0.0;              // first accepted step outside
+  double time = 0.0, value = 0.0;  // first accepted step outside
+  double crossing_time = 0.0;      // where the bound was crossed, interpolated from the step before
   double worst_time = 0.0, worst_value = 0.0;  // farthest outside
   long steps = 0;                              // accepted steps outside
   // "t = 3.8 s: component 'tyre' (vehicle.tyre_vertical) force = -9021 N left its
@@ -87,6 +88,10 @@ class SimulationError : public std::runtime_error {
 // Integrates `system` over model.settings, recording outputs into `sink`. Throws
 // SimulationError when it fails or exceeds settings.max_wall, InterruptedError when
 // interrupted.
+// Lines for the end of a run: each variable that left its physical range (first and worst
+// value, how many accepted steps), each non-zero incident counter. Empty after a clean run.
+std::vector<std::string> summarize_warnings(const SolverStatistics& statistics);
+
 // Under on_violation: warn, each variable that leaves its physical range is reported to
 // `monitor` (if given) the first time and listed in the statistics; under error the run
 // stops with a SimulationError naming it.

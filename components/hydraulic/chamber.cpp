@@ -30,6 +30,7 @@ class Chamber final : public ComponentBase<Chamber> {
         b.uses_across_derivative(port_);
         b.across_start(port_, p0);
         b.across_nominal(port_, std::max(p0, 1e5));
+        declare_pressure_range(b, port_);
       } else {
         b.connect_internally(port_, port);
       }

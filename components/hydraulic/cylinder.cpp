@@ -59,6 +59,9 @@ class Cylinder final : public ComponentBase<Cylinder> {
         b.real("stop_stiffness", "N/m", 1e8, Bounds::non_negative(), "end-stop contact stiffness");
     stop_damping_ = b.real("stop_damping", "s/m", 0.5, Bounds::non_negative(),
                            "end-stop Hunt-Crossley damping coefficient");
+    const double stop_tolerance =
+        b.real("stop_tolerance", "m", 1e-3, Bounds::non_negative(),
+               "how far the stroke may pass an end stop before it counts as out of range");
     rod_ = b.port("rod", Domain::kTranslational, "rod end (moves +z when extending)");
     body_ = b.port("body", Domain::kTranslational, "housing end");
     rebound_ = b.port("rebound", Domain::kHydraulic, "rebound chamber (annulus side)");
@@ -69,6 +72,11 @@ class Cylinder final : public ComponentBase<Cylinder> {
       b.across_nominal(chamber, std::max(p0, 1e5));
     }
     extension_ = b.differential("z", "m", z0, 0.01, "extension from mid-stroke");
+    for (PortId chamber : {rebound_, compression_}) declare_pressure_range(b, chamber);
+    b.range(extension_, Bounds::closed(-0.5 * stroke_, 0.5 * stroke_), stop_tolerance,
+            "the stroke ends at the end stops: pressed further into one, the stop carries "
+            "forces it is not made for (and the chamber volume goes to 0)",
+            "|z| <= L/2 (within stop_tolerance)");
     force_ = b.observable("force", "N", "damper force (positive resisting extension)");
     hydraulic_force_ = b.observable("hydraulic_force", "N", "p_r A_r - p_c A_c + p_atm A_rod");
     velocity_ = b.observable("velocity", "m/s", "extension velocity dz/dt");

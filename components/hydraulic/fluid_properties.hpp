@@ -24,6 +24,16 @@
 
 namespace hpsim {
 
+// The physical range of a pressure that this fluid model carries: absolute and above 0.
+// Between 0 and the vapour pressure the liquid cavitates, which the model represents as a
+// very compliant fluid; below 0 Pa it describes nothing.
+template <class Target>
+void declare_pressure_range(Builder& b, Target pressure) {
+  b.range(pressure, Bounds::positive(), 0.0,
+          "absolute pressure: the fluid model cavitates below its vapour pressure and has no "
+          "meaning below 0 Pa");
+}
+
 class FluidProperties {
  public:
   // Reads the fluid properties a component uses (each defaults to the netlist's fluid).

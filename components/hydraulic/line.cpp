@@ -39,6 +39,7 @@ class Line final : public ComponentBase<Line> {
     a_ = b.port("a", Domain::kHydraulic, "end a");
     b_ = b.port("b", Domain::kHydraulic, "end b");
     middle_ = b.differential("p_mid", "Pa", p0, std::max(p0, 1e5), "pressure at mid-length");
+    declare_pressure_range(b, middle_);
     flow_a_ = b.observable("flow_a", "m^3/s", "flow entering at a");
     flow_b_ = b.observable("flow_b", "m^3/s", "flow leaving at b");
     mass_ = b.observable("mass", "kg", "fluid mass in the line");

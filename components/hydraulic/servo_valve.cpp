@@ -44,6 +44,11 @@ class ServoValve final : public ComponentBase<ServoValve> {
     command_ = b.signal_input("u", "normalized command in [-1, 1]");
     position_ = b.differential("x", "1", 0.0, 1.0, "spool position, fraction of full stroke");
     speed_ = b.differential("x_rate", "1/s", 0.0, natural_frequency_, "spool velocity");
+    // The spool model has no end stops: an overshoot past the stroke (a lightly damped
+    // spool driven hard) is a position the real spool cannot take.
+    b.range(position_, Bounds::closed(-1.0, 1.0), 0.05,
+            "the spool has a stroke of +-1: beyond it the valve would be on its end stop",
+            "|x| <= 1 (within 0.05)");
     if (hysteresis_ > 0.0) played_ = b.differential("x_h", "1", 0.0, 1.0, "spool after the play");
     opening_ = b.observable("opening", "1", "effective opening in [-1, 1]");
     flow_a_ = b.observable("flow_A", "m^3/s", "flow out of port A (P->A minus A->T)");

@@ -26,6 +26,13 @@ class Volume final : public ComponentBase<Volume> {
     b.uses_across_derivative(port_);
     b.across_start(port_, p0);
     b.across_nominal(port_, std::max(p0, 1e5));
+    const double vapour_pressure =
+        b.fluid_real("vapour_pressure", "vapour_pressure", "Pa", Bounds::positive(),
+                     "vapour pressure (absolute): the lowest pressure this liquid can hold");
+    b.range(port_, Bounds::at_least(vapour_pressure), 0.0,
+            "absolute pressure: this constant-modulus liquid does not model cavitation, and "
+            "below its vapour pressure it would boil",
+            "p >= vapour_pressure");
   }
 
   template <class S>
