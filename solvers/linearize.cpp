@@ -240,6 +240,22 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
   return model;
 }
 
+std::vector<int> dependent_rows(Eigen::MatrixXd matrix, std::size_t most) {
+  Eigen::MatrixXd none;
+  equilibrate(matrix, none);
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(matrix.transpose());
+  std::vector<int> rows;
+  if (lu.rank() == matrix.rows()) return rows;
+  const Eigen::MatrixXd kernel = lu.kernel();
+  for (Eigen::Index k = 0; k < kernel.cols() && rows.size() < most; ++k) {
+    for (int row : dominant_entries(kernel.col(k), most)) {
+      if (rows.size() < most && std::find(rows.begin(), rows.end(), row) == rows.end())
+        rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
 std::optional<std::string> singular_unknowns(System& system, double t, const std::vector<double>& y,
                                              const std::vector<double>& yp) {
   const int n = system.size();

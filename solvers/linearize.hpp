@@ -49,6 +49,11 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
 // the step sizes a run uses (cj = 1e3 1/s), the unknowns nothing fixes: a description
 // naming them ("the Jacobian has rank 2 of 3; nothing fixes: pressure at o1.a, ..."), or
 // std::nullopt when it is regular (or the system too large to check densely).
+// The rows of `matrix` that no combination of its columns can satisfy independently of
+// the others: the dominant rows of the vectors of its left null space, after row and column
+// equilibration (at most `most`); empty when its rows are independent.
+std::vector<int> dependent_rows(Eigen::MatrixXd matrix, std::size_t most);
+
 std::optional<std::string> singular_unknowns(System& system, double t, const std::vector<double>& y,
                                              const std::vector<double>& yp);
 

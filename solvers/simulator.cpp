@@ -187,6 +187,7 @@ class Integrator {
     data_.system = &system;
     const auto n = static_cast<sunindextype>(system.size());
     if (n == 0) throw SimulationError("the model has no unknowns to integrate");
+    check_time_resolution();
     check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
     y_ = N_VNew_Serial(n, context_);
     yp_ = N_VNew_Serial(n, context_);
@@ -373,6 +374,22 @@ class Integrator {
 
   void check(int flag, const char* call) {
     if (flag < 0) fail(flag, call);
+  }
+
+  // A double resolves t only to about 1e-16 |t|: far from t = 0 an output interval, let
+  // alone a step, can be below what the clock can tell apart.
+  static double time_resolution(double t) {
+    return std::numeric_limits<double>::epsilon() * std::fabs(t);
+  }
+
+  void check_time_resolution() const {
+    const double latest = std::max(std::fabs(settings_.t_start), std::fabs(settings_.t_end));
+    if (settings_.output_interval > 1e3 * time_resolution(latest)) return;
+    throw SimulationError(fmt::format(
+        "simulation cannot start: near t = {:.6g} s a double resolves time only to about {:.3g} "
+        "s, and the output interval ({:.3g} s) is not far above that\nhint: start the run "
+        "nearer t = 0 (t_start), or record less often",
+        latest, time_resolution(latest), settings_.output_interval));
   }
 
   // Settling, consistent values and modes at t0: what both a run and start_state() begin with.
@@ -581,8 +598,13 @@ class Integrator {
     check(IDASetRootDirection(ida_, rising.data()), "IDASetRootDirection");
   }
 
+  // IDACalcIC iterates with a step of 1/1000 of the look-ahead to t_next: from a far
+  // output time (hours of run, a 1e7 s interval) that step would dwarf the model's own time
+  // scales and the iteration diverge, so the look-ahead is at most 1 s.
   void make_consistent(double t_next) {
-    const int flag = IDACalcIC(ida_, IDA_YA_YDP_INIT, t_next);
+    sunrealtype t_now = settings_.t_start;
+    IDAGetCurrentTime(ida_, &t_now);
+    const int flag = IDACalcIC(ida_, IDA_YA_YDP_INIT, std::min(t_next, t_now + 1.0));
     if (flag < 0) fail(flag, "initial conditions");
     check(IDAGetConsistentIC(ida_, y_, yp_), "IDAGetConsistentIC");
   }
@@ -637,8 +659,10 @@ class Integrator {
       try {
         std::rethrow_exception(data_.exception);
       } catch (const ComponentError& error) {
-        throw SimulationError(fmt::format("simulation failed at t = {:.9g} s during {}: {}", t_now,
-                                          stage, error.what()));
+        // The component names the time it was evaluated at; IDA's is the last step.
+        throw SimulationError(fmt::format(
+            "simulation failed during {}: {}\n  (the last accepted step was at t = {:.9g} s)",
+            stage, error.what(), t_now));
       }
     }
     std::string text = fmt::format("simulation failed at t = {:.9g} s during {}: {}", t_now, stage,
@@ -666,8 +690,7 @@ class Integrator {
     }
     double step = 0.0;
     IDAGetCurrentStep(ida_, &step);
-    // A double resolves t only to about 1e-16 |t|: far from t = 0 no step is small enough.
-    const double resolution = 1e3 * std::numeric_limits<double>::epsilon() * std::fabs(t_now);
+    const double resolution = 1e3 * time_resolution(t_now);
     if (bad) {
       text +=
           "\nhint: a component computed a value that is not a number (a square root or power of "
@@ -686,7 +709,14 @@ class Integrator {
           "\nhint: at t = {:.6g} s a double resolves time only to about {:.3g} s, and the step "
           "the model needs ({:.3g} s) is below that: run over a shorter span, or start it "
           "nearer t = 0 (t_start)",
-          t_now, std::numeric_limits<double>::epsilon() * std::fabs(t_now), step);
+          t_now, time_resolution(t_now), step);
+    } else if (flag == IDA_TOO_MUCH_WORK && step > 0.0 &&
+               settings_.output_interval / step > 0.5 * static_cast<double>(settings_.max_steps)) {
+      text += fmt::format(
+          "\nhint: at the step size the model needs here ({:.3g} s) one output interval "
+          "({:.3g} s) takes about {:.3g} steps, more than max_steps = {}: record more often "
+          "(output_interval), or raise simulation.max_steps",
+          step, settings_.output_interval, settings_.output_interval / step, settings_.max_steps);
     } else if (!unconnected.empty()) {
       text +=
           "\nhint: an open port carries no flow, force or torque; a component that needs one "
@@ -805,14 +835,23 @@ std::vector<std::string> summarize_warnings(const SolverStatistics& statistics) 
 
 SolverStatistics simulate(System& system, const SimulationSettings& settings, OutputSink& sink,
                           RunMonitor* monitor) {
-  Integrator integrator(system, settings, monitor);
-  return integrator.run(sink);
+  try {
+    Integrator integrator(system, settings, monitor);
+    return integrator.run(sink);
+  } catch (const ComponentError& error) {
+    // Thrown outside IDA's callbacks: at a sample hit, an event, an output.
+    throw SimulationError(fmt::format("simulation failed: {}", error.what()));
+  }
 }
 
 void start_state(System& system, const SimulationSettings& settings, std::vector<double>& y,
                  std::vector<double>& yp) {
-  Integrator integrator(system, settings, nullptr);
-  integrator.start_state(y, yp);
+  try {
+    Integrator integrator(system, settings, nullptr);
+    integrator.start_state(y, yp);
+  } catch (const ComponentError& error) {
+    throw SimulationError(fmt::format("simulation failed: {}", error.what()));
+  }
 }
 
 }  // namespace hpsim

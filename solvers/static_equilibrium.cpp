@@ -1,15 +1,22 @@
 #include "solvers/static_equilibrium.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <memory>
 
+#include "framework/interruption.hpp"
+#include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim {
@@ -20,10 +27,37 @@ struct Problem {
   System* system = nullptr;
   double t0 = 0.0;
   std::vector<double> y, yp, residual, jacobian_values;
-  std::vector<int> free_vars;  // unknowns the solve changes
-  std::vector<int> rows;       // equations it satisfies
-  std::vector<int> row_of;     // global row -> index in rows, or -1
+  std::vector<int> free_vars;    // unknowns the solve changes
+  std::vector<int> rows;         // equations it satisfies
+  std::vector<int> row_of;       // global row -> index in rows, or -1
+  std::exception_ptr exception;  // thrown inside a KINSOL callback
+  std::string last_kinsol_message;
+  // The solved equations' Jacobian in compressed sparse columns (for KLU): column starts,
+  // row indices, and where each entry's value sits in the system's values.
+  std::vector<sunindextype> reduced_starts, reduced_rows;
+  std::vector<std::int64_t> reduced_source;
 };
+
+// Systems up to this size are solved with dense LU: below it KLU's overhead dominates.
+constexpr std::size_t kDenseThreshold = 12;
+// The diagnosis of an unsupported degree of freedom is dense: skipped above this size.
+constexpr std::size_t kLargestDiagnosed = 3000;
+
+void build_reduced_pattern(Problem& problem) {
+  const System& system = *problem.system;
+  problem.reduced_starts.assign(1, 0);
+  for (const int col : problem.free_vars) {
+    // Rows keep the system's order, so each column stays sorted.
+    for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1];
+         ++entry) {
+      const int row = problem.row_of[system.row_indices()[entry]];
+      if (row < 0) continue;
+      problem.reduced_rows.push_back(row);
+      problem.reduced_source.push_back(entry);
+    }
+    problem.reduced_starts.push_back(static_cast<sunindextype>(problem.reduced_rows.size()));
+  }
+}
 
 void load_unknowns(Problem& problem, N_Vector u) {
   const double* values = N_VGetArrayPointer(u);
@@ -31,16 +65,31 @@ void load_unknowns(Problem& problem, N_Vector u) {
     problem.y[problem.free_vars[k]] = values[k];
 }
 
+// KINSOL is C: whatever a component throws is kept here and rethrown after KINSol returns.
 int equilibrium_residual(N_Vector u, N_Vector f, void* user) {
   auto& problem = *static_cast<Problem*>(user);
-  load_unknowns(problem, u);
-  if (!problem.system->residual(problem.t0, problem.y.data(), problem.yp.data(),
-                                problem.residual.data())) {
-    return 1;  // recoverable: KINSOL shortens the step
+  try {
+    throw_if_interrupted("during the static-equilibrium solve");
+    load_unknowns(problem, u);
+    if (!problem.system->residual(problem.t0, problem.y.data(), problem.yp.data(),
+                                  problem.residual.data())) {
+      return 1;  // recoverable: KINSOL shortens the step
+    }
+    double* out = N_VGetArrayPointer(f);
+    for (std::size_t k = 0; k < problem.rows.size(); ++k)
+      out[k] = problem.residual[problem.rows[k]];
+    return 0;
+  } catch (...) {
+    problem.exception = std::current_exception();
+    return -1;
   }
-  double* out = N_VGetArrayPointer(f);
-  for (std::size_t k = 0; k < problem.rows.size(); ++k) out[k] = problem.residual[problem.rows[k]];
-  return 0;
+}
+
+// KINSOL's messages go into the error hpsim reports, not to stderr.
+void kinsol_error_handler(int /*code*/, const char* module, const char* function, char* message,
+                          void* user) {
+  static_cast<Problem*>(user)->last_kinsol_message =
+      fmt::format("{} ({} in {})", message, function, module);
 }
 
 // dF/dy of the whole system at the current unknowns, into problem.jacobian_values.
@@ -50,26 +99,83 @@ void evaluate_jacobian(Problem& problem, N_Vector u) {
                            problem.jacobian_values.data());
 }
 
-int equilibrium_jacobian(N_Vector u, N_Vector, SUNMatrix jacobian, void* user, N_Vector, N_Vector) {
-  auto& problem = *static_cast<Problem*>(user);
-  evaluate_jacobian(problem, u);
-  System& system = *problem.system;
-  SUNMatZero(jacobian);
+// The Jacobian of the equations solved with respect to the free unknowns, dense.
+Eigen::MatrixXd reduced_jacobian(const Problem& problem) {
+  const System& system = *problem.system;
+  Eigen::MatrixXd matrix =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(problem.rows.size()),
+                            static_cast<Eigen::Index>(problem.free_vars.size()));
   for (std::size_t k = 0; k < problem.free_vars.size(); ++k) {
     const int col = problem.free_vars[k];
-    sunrealtype* column = SUNDenseMatrix_Column(jacobian, static_cast<sunindextype>(k));
     for (auto entry = system.column_starts()[col]; entry < system.column_starts()[col + 1];
          ++entry) {
       const int row = problem.row_of[system.row_indices()[entry]];
-      if (row >= 0) column[row] = problem.jacobian_values[entry];
+      if (row >= 0) matrix(row, static_cast<Eigen::Index>(k)) = problem.jacobian_values[entry];
     }
   }
-  return 0;
+  return matrix;
+}
+
+int equilibrium_jacobian(N_Vector u, N_Vector, SUNMatrix jacobian, void* user, N_Vector, N_Vector) {
+  auto& problem = *static_cast<Problem*>(user);
+  try {
+    throw_if_interrupted("during the static-equilibrium solve");
+    evaluate_jacobian(problem, u);
+    if (SUNMatGetID(jacobian) == SUNMATRIX_SPARSE) {
+      std::copy(problem.reduced_starts.begin(), problem.reduced_starts.end(),
+                SM_INDEXPTRS_S(jacobian));
+      std::copy(problem.reduced_rows.begin(), problem.reduced_rows.end(), SM_INDEXVALS_S(jacobian));
+      sunrealtype* values = SM_DATA_S(jacobian);
+      for (std::size_t k = 0; k < problem.reduced_source.size(); ++k)
+        values[k] = problem.jacobian_values[problem.reduced_source[k]];
+      return 0;
+    }
+    const Eigen::MatrixXd matrix = reduced_jacobian(problem);
+    for (Eigen::Index k = 0; k < matrix.cols(); ++k) {
+      std::copy(matrix.col(k).data(), matrix.col(k).data() + matrix.rows(),
+                SUNDenseMatrix_Column(jacobian, static_cast<sunindextype>(k)));
+    }
+    return 0;
+  } catch (...) {
+    problem.exception = std::current_exception();
+    return -1;
+  }
+}
+
+// The equations the free unknowns cannot satisfy (a degree of freedom nothing supports),
+// as "the force balance of 'body.vx' (component 'body')"; empty when none is found.
+std::string unsupported_balances(Problem& problem, std::vector<double> y) {
+  if (problem.rows.size() > kLargestDiagnosed || problem.free_vars.size() > kLargestDiagnosed)
+    return "";
+  problem.y = std::move(y);
+  problem.system->jacobian(problem.t0, problem.y.data(), problem.yp.data(), 0.0,
+                           problem.jacobian_values.data());
+  std::vector<std::string> names;
+  for (int row : dependent_rows(reduced_jacobian(problem), 6)) {
+    const int unknown = problem.rows[row];
+    const std::string owner = problem.system->variable_owner(unknown);
+    names.push_back(fmt::format("'{}'{}", problem.system->variable_name(unknown),
+                                owner.empty() ? "" : " (component '" + owner + "')"));
+  }
+  return fmt::format("{}", fmt::join(names, ", "));
 }
 
 }  // namespace
 
+namespace {
+EquilibriumReport solve(System& system, double t0, std::vector<double>& y);
+}  // namespace
+
 EquilibriumReport solve_static_equilibrium(System& system, double t0, std::vector<double>& y) {
+  try {
+    return solve(system, t0, y);
+  } catch (const ComponentError& error) {
+    throw SimulationError(fmt::format("static equilibrium: {}", error.what()));
+  }
+}
+
+namespace {
+EquilibriumReport solve(System& system, double t0, std::vector<double>& y) {
   Problem problem;
   problem.system = &system;
   problem.t0 = t0;
@@ -92,22 +198,32 @@ EquilibriumReport solve_static_equilibrium(System& system, double t0, std::vecto
   }
   EquilibriumReport report;
   report.unknowns = static_cast<int>(problem.free_vars.size());
+  const std::string hint =
+      "\nhint: every degree of freedom needs a spring (or a tyre) whose deflection carries its "
+      "load, or a ground; positions and pressures are held at their start values. A vehicle "
+      "free to roll along the road can start with `start: settle` instead";
   if (problem.free_vars.size() != problem.rows.size()) {
+    const std::string unsupported = unsupported_balances(problem, y);
     throw SimulationError(fmt::format(
         "static equilibrium: {} unknowns are free (deflections and algebraic unknowns) but {} "
-        "equations must hold (force balances and algebraic equations)\nhint: every mass needs a "
-        "spring (or a tyre) whose deflection carries its load; positions and pressures are held "
-        "at their start values",
-        problem.free_vars.size(), problem.rows.size()));
+        "equations must hold (force balances and algebraic equations){}{}",
+        problem.free_vars.size(), problem.rows.size(),
+        unsupported.empty() ? "" : "; nothing the solve may change balances " + unsupported, hint));
   }
   if (problem.free_vars.empty()) return report;
 
   const auto m = static_cast<sunindextype>(problem.free_vars.size());
+  // Released on every path out, a thrown error included.
   SUNContext context = nullptr;
   SUNContext_Create(nullptr, &context);
-  N_Vector u = N_VNew_Serial(m, context);
-  N_Vector u_scale = N_VNew_Serial(m, context);
-  N_Vector f_scale = N_VNew_Serial(m, context);
+  const std::unique_ptr<std::remove_pointer_t<SUNContext>, void (*)(SUNContext)> context_owner(
+      context, [](SUNContext c) { SUNContext_Free(&c); });
+  const auto vector = [&] {
+    return std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)>(
+        N_VNew_Serial(m, context), N_VDestroy);
+  };
+  const auto u_owner = vector(), u_scale_owner = vector(), f_scale_owner = vector();
+  N_Vector u = u_owner.get(), u_scale = u_scale_owner.get(), f_scale = f_scale_owner.get();
   for (sunindextype k = 0; k < m; ++k) {
     N_VGetArrayPointer(u)[k] = y[problem.free_vars[k]];
     N_VGetArrayPointer(u_scale)[k] = 1.0 / system.nominal()[problem.free_vars[k]];
@@ -130,39 +246,49 @@ EquilibriumReport solve_static_equilibrium(System& system, double t0, std::vecto
   for (sunindextype k = 0; k < m; ++k) {
     N_VGetArrayPointer(f_scale)[k] = row_scale[k] > 0 ? 1.0 / row_scale[k] : 1.0;
   }
-  SUNMatrix matrix = SUNDenseMatrix(m, m, context);
-  SUNLinearSolver solver = SUNLinSol_Dense(u, matrix, context);
-  void* kinsol = KINCreate(context);
-  KINInit(kinsol, equilibrium_residual, u);
-  KINSetUserData(kinsol, &problem);
-  KINSetLinearSolver(kinsol, solver, matrix);
-  KINSetJacFn(kinsol, equilibrium_jacobian);
-  KINSetFuncNormTol(kinsol, 1e-10);
-  KINSetScaledStepTol(kinsol, 1e-13);
-  KINSetNumMaxIters(kinsol, 200);
+  const bool sparse = problem.free_vars.size() > kDenseThreshold;
+  if (sparse) build_reduced_pattern(problem);
+  const std::unique_ptr<std::remove_pointer_t<SUNMatrix>, void (*)(SUNMatrix)> matrix(
+      sparse ? SUNSparseMatrix(m, m, static_cast<sunindextype>(problem.reduced_rows.size()),
+                               CSC_MAT, context)
+             : SUNDenseMatrix(m, m, context),
+      SUNMatDestroy);
+  const std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, int (*)(SUNLinearSolver)> solver(
+      sparse ? SUNLinSol_KLU(u, matrix.get(), context) : SUNLinSol_Dense(u, matrix.get(), context),
+      SUNLinSolFree);
+  const std::unique_ptr<void, void (*)(void*)> kinsol(KINCreate(context),
+                                                      [](void* memory) { KINFree(&memory); });
+  KINSetErrHandlerFn(kinsol.get(), kinsol_error_handler, &problem);
+  KINInit(kinsol.get(), equilibrium_residual, u);
+  KINSetUserData(kinsol.get(), &problem);
+  KINSetLinearSolver(kinsol.get(), solver.get(), matrix.get());
+  KINSetJacFn(kinsol.get(), equilibrium_jacobian);
+  KINSetFuncNormTol(kinsol.get(), 1e-10);
+  KINSetScaledStepTol(kinsol.get(), 1e-13);
+  KINSetNumMaxIters(kinsol.get(), 200);
   // Deflections at rest can be many nominals from a zero start: let Newton take them.
-  KINSetMaxNewtonStep(kinsol, 1e8);
-  KINSetMaxSetupCalls(kinsol, 1);  // a fresh Jacobian every iteration: models are small
-  const int flag = KINSol(kinsol, u, KIN_LINESEARCH, u_scale, f_scale);
-  KINGetNumNonlinSolvIters(kinsol, &report.iterations);
-  KINGetFuncNorm(kinsol, &report.residual_norm);
+  KINSetMaxNewtonStep(kinsol.get(), 1e8);
+  KINSetMaxSetupCalls(kinsol.get(), 1);  // a fresh Jacobian every iteration
+  const int flag = KINSol(kinsol.get(), u, KIN_LINESEARCH, u_scale, f_scale);
+  if (problem.exception) std::rethrow_exception(problem.exception);
+  KINGetNumNonlinSolvIters(kinsol.get(), &report.iterations);
+  KINGetFuncNorm(kinsol.get(), &report.residual_norm);
   load_unknowns(problem, u);
-  KINFree(&kinsol);
-  SUNLinSolFree(solver);
-  SUNMatDestroy(matrix);
-  N_VDestroy(u);
-  N_VDestroy(u_scale);
-  N_VDestroy(f_scale);
-  SUNContext_Free(&context);
   if (flag < 0) {
+    const std::string unsupported = unsupported_balances(problem, problem.y);
     throw SimulationError(fmt::format(
         "static equilibrium not found (KINSOL flag {}) after {} iterations, scaled residual {:.3g}"
-        "\nhint: check the loads against the springs' stiffness and the tyres' contact; a model "
-        "whose start values are far from rest can start with `start: given` instead",
-        flag, report.iterations, report.residual_norm));
+        "{}{}\nhint: check the loads against the springs' stiffness and the tyres' contact; a "
+        "model whose start values are far from rest can start with `start: given` or `start: "
+        "settle` instead",
+        flag, report.iterations, report.residual_norm,
+        unsupported.empty() ? "" : "; nothing the solve may change balances " + unsupported,
+        problem.last_kinsol_message.empty() ? "" : "\n  KINSOL: " + problem.last_kinsol_message));
   }
   for (int var : problem.free_vars) y[var] = problem.y[var];
   return report;
 }
+
+}  // namespace
 
 }  // namespace hpsim

@@ -5,7 +5,7 @@ file(GLOB HPSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_executable(hpsim_tests ${HPSIM_TEST_SOURCES})
 target_compile_options(hpsim_tests PRIVATE ${HPSIM_WARNINGS})
 # Test plugins: one good, and one for each way a plugin can be rejected.
-foreach(plugin gain duplicate unmarked wrong_abi)
+foreach(plugin gain duplicate unmarked wrong_abi throwing)
   add_library(hpsim_test_${plugin}_plugin MODULE plugins/${plugin}_plugin.cpp)
   target_link_libraries(hpsim_test_${plugin}_plugin PRIVATE hpsim_core)
   target_compile_options(hpsim_test_${plugin}_plugin PRIVATE ${HPSIM_WARNINGS})
@@ -17,6 +17,7 @@ target_compile_definitions(hpsim_tests PRIVATE
   HPSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HPSIM_CLI_PATH="$<TARGET_FILE:hpsim_cli>"
   HPSIM_GAIN_PLUGIN="$<TARGET_FILE:hpsim_test_gain_plugin>"
+  HPSIM_THROWING_PLUGIN="$<TARGET_FILE:hpsim_test_throwing_plugin>"
   HPSIM_DUPLICATE_PLUGIN="$<TARGET_FILE:hpsim_test_duplicate_plugin>"
   HPSIM_UNMARKED_PLUGIN="$<TARGET_FILE:hpsim_test_unmarked_plugin>"
   HPSIM_WRONG_ABI_PLUGIN="$<TARGET_FILE:hpsim_test_wrong_abi_plugin>")

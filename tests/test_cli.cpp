@@ -14,25 +14,17 @@
 #include <vector>
 
 #include "framework/state_space.hpp"
+#include "tests/cli_harness.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+namespace testing = hpsim::testing;
 
 const std::string kModels = std::string(HPSIM_SOURCE_DIR) + "/models/basics/";
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::CommandResult;
+using testing::read_text;
 
 std::vector<std::string> read_lines(const fs::path& path) {
   std::ifstream in(path);
@@ -41,53 +33,8 @@ std::vector<std::string> read_lines(const fs::path& path) {
   return lines;
 }
 
-// Single-quotes `word` for /bin/sh.
-std::string shell_quote(const std::string& word) {
-  std::string quoted = "'";
-  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-class Cli : public ::testing::Test {
+class Cli : public testing::CliTest {
  protected:
-  // root_/work is the CLI's working directory; its stdout and stderr go beside it, so
-  // that work/ holds only what the CLI wrote.
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    root_ = fs::temp_directory_path() / ("hpsim-cli-" + test + "-" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(work());
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
-  fs::path work() const { return root_ / "work"; }
-
-  CommandResult hpsim(const std::vector<std::string>& arguments) const {
-    // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "literal" + string&&.
-    std::string command = "cd ";
-    command.append(shell_quote(work().string())).append(" && ").append(shell_quote(HPSIM_CLI_PATH));
-    for (const std::string& argument : arguments) command.append(" ").append(shell_quote(argument));
-    command.append(" >").append(shell_quote((root_ / "stdout").string()));
-    command.append(" 2>").append(shell_quote((root_ / "stderr").string()));
-    const int status = std::system(command.c_str());
-    CommandResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = read_text(root_ / "stdout");
-    result.err = read_text(root_ / "stderr");
-    return result;
-  }
-
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(work() / name) << text;
-  }
-
-  // The names of the files in the working directory.
-  std::set<std::string> files() const {
-    std::set<std::string> names;
-    for (const auto& entry : fs::directory_iterator(work())) names.insert(entry.path().filename());
-    return names;
-  }
-
   // Column `name` of a CSV written by `hpsim run`, and its time column.
   std::vector<double> column(const std::string& csv, const std::string& name,
                              std::vector<double>* times = nullptr) const {
@@ -112,8 +59,6 @@ class Cli : public ::testing::Test {
     }
     return values;
   }
-
-  fs::path root_;
 };
 
 // The first time `x` changes sign, by linear interpolation.
@@ -261,10 +206,12 @@ TEST_F(Cli, SigintAndSigtermLeaveNoPartialOutput) {
       std::string(HPSIM_SOURCE_DIR) + "/models/truck/passive_proposed_hpd.yaml";
   for (const char* signal_name : {"INT", "TERM"}) {
     std::string command = "cd ";
-    command.append(shell_quote(work().string()))
+    command.append(testing::shell_quote(work().string()))
         .append(" && (")
-        .append(shell_quote(HPSIM_CLI_PATH));
-    command.append(" run ").append(shell_quote(truck)).append(" -o out.csv 2> err.txt & pid=$!; ");
+        .append(testing::shell_quote(HPSIM_CLI_PATH));
+    command.append(" run ")
+        .append(testing::shell_quote(truck))
+        .append(" -o out.csv 2> err.txt & pid=$!; ");
     command.append("sleep 1; kill -")
         .append(signal_name)
         .append(" $pid; wait $pid; echo $? > status)");

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli_harness.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -18,56 +20,11 @@ namespace fs = std::filesystem;
 const std::string kMassSpringDamper =
     std::string(HPSIM_SOURCE_DIR) + "/models/basics/mass_spring_damper.yaml";
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using hpsim::testing::CommandResult;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string shell_quote(const std::string& word) {
-  std::string quoted = "'";
-  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-class CliMetrics : public ::testing::Test {
+class CliMetrics : public hpsim::testing::CliTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    root_ = fs::temp_directory_path() /
-            ("hpsim-cli-metrics-" + test + "-" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_ / "work");
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
-  CommandResult hpsim(const std::vector<std::string>& arguments) const {
-    std::string command = "cd ";
-    command.append(shell_quote((root_ / "work").string()))
-        .append(" && ")
-        .append(shell_quote(HPSIM_CLI_PATH));
-    for (const std::string& argument : arguments) command.append(" ").append(shell_quote(argument));
-    command.append(" >").append(shell_quote((root_ / "stdout").string()));
-    command.append(" 2>").append(shell_quote((root_ / "stderr").string()));
-    const int status = std::system(command.c_str());
-    CommandResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = read_text(root_ / "stdout");
-    result.err = read_text(root_ / "stderr");
-    return result;
-  }
-
-  bool wrote_output() const { return fs::exists(root_ / "work" / "out.csv"); }
-
- private:
-  fs::path root_;
+  bool wrote_output() const { return fs::exists(work() / "out.csv"); }
 };
 
 TEST_F(CliMetrics, AWindowAfterTheEndOfTheRunIsAnError) {

@@ -74,8 +74,8 @@ class Cylinder final : public ComponentBase<Cylinder> {
     extension_ = b.differential("z", "m", z0, 0.01, "extension from mid-stroke");
     for (PortId chamber : {rebound_, compression_}) declare_pressure_range(b, chamber);
     b.range(extension_, Bounds::closed(-0.5 * stroke_, 0.5 * stroke_), stop_tolerance,
-            "the stroke ends at the end stops: pressed further into one, the stop carries "
-            "forces it is not made for (and the chamber volume goes to 0)",
+            "the stroke ends at the end stops; pressed further into one, a stop carries "
+            "forces it is not made for and a chamber volume goes to 0",
             "|z| <= L/2 (within stop_tolerance)");
     force_ = b.observable("force", "N", "damper force (positive resisting extension)");
     hydraulic_force_ = b.observable("hydraulic_force", "N", "p_r A_r - p_c A_c + p_atm A_rod");
