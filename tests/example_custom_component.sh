@@ -15,7 +15,7 @@ cmake --build "$work/example/build" -j2 > "$work/build.log"
 ctest --test-dir "$work/example/build" --output-on-failure
 # The netlist names its plugin relative to itself (build/librelief_valve.so).
 cp "$example/relief_circuit.yaml" "$work/example/"
-"$work/prefix/bin/hpsim" run "$work/example/relief_circuit.yaml" -o "$work/example/relief.csv"
+"$work/prefix/bin/hpsim" run "$work/example/relief_circuit.yaml" -o "$work/example/relief.csv" --strict
 # The relief valve holds the pump's line just above its 100 bar cracking pressure.
 tail -n 1 "$work/example/relief.csv" | awk -F, '{ if ($2 < 100e5 || $2 > 115e5) { print "line pressure " $2 " Pa not just above cracking"; exit 1 } }'
 echo "example OK: $(tail -n 1 "$work/example/relief.csv")"

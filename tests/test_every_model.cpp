@@ -81,6 +81,7 @@ TEST(EveryModel, LoadsSolvesRepeatsExactlyAndKeepsItsInvariants) {
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
     LoadOptions options;
+    options.strict = true;  // no variable of any model leaves its physical range
     Model model = load_model(file, options);
     options.t_end =
         model.settings.t_start + std::min(0.3, model.settings.t_end - model.settings.t_start);
