@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/temporary_folder.hpp"
+
 namespace hpsim::testing {
 
 struct CommandResult {
@@ -36,34 +38,29 @@ inline std::string shell_quote(const std::string& word) {
   return quoted + "'";
 }
 
-class CliTest : public ::testing::Test {
+// The CLI's working directory is folder_/work; its stdout and stderr go beside it, so
+// that work/ holds only what the CLI wrote.
+class CliTest : public TemporaryFolderTest {
  protected:
-  // root_/work is the CLI's working directory; its stdout and stderr go beside it, so
-  // that work/ holds only what the CLI wrote.
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = std::filesystem::temp_directory_path() /
-            (std::string("hpsim-") + info->test_suite_name() + "-" + info->name() + "-" +
-             std::to_string(::getpid()));
-    std::filesystem::remove_all(root_);
+    TemporaryFolderTest::SetUp();
     std::filesystem::create_directories(work());
   }
-  void TearDown() override { std::filesystem::remove_all(root_); }
 
-  std::filesystem::path work() const { return root_ / "work"; }
+  std::filesystem::path work() const { return folder_ / "work"; }
 
   CommandResult hpsim(const std::vector<std::string>& arguments) const {
     // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "literal" + string&&.
     std::string command = "cd ";
     command.append(shell_quote(work().string())).append(" && ").append(shell_quote(HPSIM_CLI_PATH));
     for (const std::string& argument : arguments) command.append(" ").append(shell_quote(argument));
-    command.append(" >").append(shell_quote((root_ / "stdout").string()));
-    command.append(" 2>").append(shell_quote((root_ / "stderr").string()));
+    command.append(" >").append(shell_quote((folder_ / "stdout").string()));
+    command.append(" 2>").append(shell_quote((folder_ / "stderr").string()));
     const int status = std::system(command.c_str());
     CommandResult result;
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = read_text(root_ / "stdout");
-    result.err = read_text(root_ / "stderr");
+    result.out = read_text(folder_ / "stdout");
+    result.err = read_text(folder_ / "stderr");
     return result;
   }
 
@@ -78,8 +75,6 @@ class CliTest : public ::testing::Test {
       names.insert(entry.path().filename());
     return names;
   }
-
-  std::filesystem::path root_;
 };
 
 }  // namespace hpsim::testing

@@ -8,6 +8,7 @@
 
 #include "framework/netlist.hpp"
 #include "framework/recorder.hpp"
+#include "framework/registry.hpp"
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
 
@@ -41,6 +42,19 @@ inline SimulationRun simulate_model(Model model) {
 inline SimulationRun simulate_file(const std::string& relative_path,
                                    const LoadOptions& options = {}) {
   return simulate_model(load_model(std::string(HPSIM_SOURCE_DIR) + "/" + relative_path, options));
+}
+
+// Registers the test-only component `Type` as `name`, with `origin` (a test file) as its
+// origin so that the component reference, which lists built-in types, leaves it out.
+template <class Type>
+void register_test_component(const std::string& name, const std::string& origin) {
+  Registry::instance().set_origin(origin);
+  Registry::instance().add(
+      {name,
+       Type::kDescription,
+       [](Builder& b) -> std::unique_ptr<Component> { return std::make_unique<Type>(b); },
+       {}});
+  Registry::instance().set_origin("built-in");
 }
 
 // A netlist given as text.

@@ -15,15 +15,8 @@ namespace fs = std::filesystem;
 using hpsim::testing::CommandResult;
 using hpsim::testing::read_text;
 
-const char* const kDrainedVolume = R"(
-components:
-  pump: {type: hydraulic.flow_source, flow: -1 L/min}
-  tank: {type: hydraulic.volume, volume: 1 L, p0: 2 bar}
-connections:
-  - [pump.a, tank.a]
-outputs: {p: tank.a}
-simulation: {t_end: 2 s}
-)";
+const std::string kDrainedVolume =
+    read_text(std::string(HPSIM_SOURCE_DIR) + "/tests/data/drained_volume.yaml");
 
 int count(const std::string& text, const std::string& part) {
   int found = 0;
@@ -58,7 +51,7 @@ TEST_F(CliChecks, StrictStopsTheRunWithNoOutputLeft) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find("hpsim: error: simulation stopped at t = 0.0083"), std::string::npos)
       << result.err;
-  EXPECT_NE(result.err.find("drain.yaml:4:3: component 'tank' (hydraulic.volume)"),
+  EXPECT_NE(result.err.find("drain.yaml:5:3: component 'tank' (hydraulic.volume)"),
             std::string::npos)
       << result.err;
   EXPECT_EQ(files(), (std::set<std::string>{"drain.yaml"}));
@@ -93,15 +86,10 @@ simulation: {t_end: 0.1 s}
 
 TEST_F(CliChecks, ABatchRecordsWarningsPerCaseAndStrictFailsThoseCases) {
   write("drain.yaml", kDrainedVolume);
-  write("well.yaml", R"(
-components:
-  pump: {type: hydraulic.flow_source, flow: 1 L/min}
-  tank: {type: hydraulic.volume, volume: 1 L, p0: 2 bar}
-connections:
-  - [pump.a, tank.a]
-outputs: {p: tank.a}
-simulation: {t_end: 2 s}
-)");
+  std::string filled = kDrainedVolume;
+  filled.replace(filled.find("flow: -1 L/min"), 14, "flow: 1 L/min");
+  write("well.yaml", filled);
+
   write("study.yaml", R"(
 study: drains
 variants:

@@ -6,6 +6,7 @@
 #include "framework/registry.hpp"
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 
@@ -39,14 +40,8 @@ namespace {
 // Registered on first use, marked as not built-in so the component reference skips it.
 void register_breaking_volume() {
   static const bool registered = [] {
-    Registry::instance().set_origin("tests/test_failures.cpp");
-    Registry::instance().add({"test.breaking_volume",
-                              BreakingVolume::kDescription,
-                              [](Builder& b) -> std::unique_ptr<Component> {
-                                return std::make_unique<BreakingVolume>(b);
-                              },
-                              {}});
-    Registry::instance().set_origin("built-in");
+    testing::register_test_component<BreakingVolume>("test.breaking_volume",
+                                                     "tests/test_failures.cpp");
     return true;
   }();
   (void)registered;

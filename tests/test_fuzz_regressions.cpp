@@ -14,6 +14,7 @@
 #include "framework/study.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
+#include "tests/fuzz/exercise_netlist.hpp"
 
 namespace hpsim {
 namespace {
@@ -49,15 +50,7 @@ std::vector<Input> inputs_of(const std::string& target) {
 void expect_located_error_or_model(const Input& input) {
   SCOPED_TRACE(input.name);
   try {
-    const Model model = load_model_from_string(
-        input.text, std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/fuzz.yaml");
-    System system(model);
-    std::vector<double> residual(static_cast<std::size_t>(system.size()));
-    std::vector<double> values(system.nonzeros());
-    system.residual(model.settings.t_start, system.start_y().data(), system.start_yp().data(),
-                    residual.data());
-    system.jacobian(model.settings.t_start, system.start_y().data(), system.start_yp().data(), 1.0,
-                    values.data());
+    fuzz::exercise_netlist(input.text);
   } catch (const ModelError& error) {
     EXPECT_NE(std::string(error.what()).find(".yaml:"), std::string::npos) << error.what();
     EXPECT_GT(error.where().line, 0) << error.what();

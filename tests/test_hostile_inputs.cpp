@@ -20,6 +20,7 @@
 
 #include "framework/interruption.hpp"
 #include "framework/netlist.hpp"
+#include "tests/temporary_folder.hpp"
 
 namespace hpsim {
 namespace {
@@ -63,17 +64,8 @@ void expect_error(const std::string& text, int line, int column,
 }
 
 // A fresh folder for the test's files, removed afterwards.
-class HostileFiles : public ::testing::Test {
+class HostileFiles : public hpsim::testing::TemporaryFolderTest {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    folder_ =
-        fs::temp_directory_path() / ("hpsim-hostile-" + test + "-" + std::to_string(::getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path path = folder_ / name;
     std::ofstream(path, std::ios::binary) << text;
@@ -94,8 +86,6 @@ class HostileFiles : public ::testing::Test {
                  "components:\n  ground: {type: translational.ground}\n  top: {subsystem: "
                  "sub0.yaml}\nconnections:\n  - [ground.p, top.p]\n");
   }
-
-  fs::path folder_;
 };
 
 TEST(HostileInputs, ALongParameterCycleNamesItsEnds) {

@@ -150,6 +150,10 @@ TEST(Mpc, FailedSolvesHoldTheCommandWithinItsLimitsAndAreCounted) {
   for (double u : run.column("u")) EXPECT_NEAR(u, 0.2, 1e-12);
   EXPECT_EQ(run.column("failed_solves").back(), 81.0);
   EXPECT_EQ(run.column("failed_solves").front(), 1.0) << "the hit at t = 0";
+  // The run's summary reports the counter.
+  ASSERT_EQ(run.statistics.incidents.size(), 1u);
+  EXPECT_EQ(run.statistics.incidents.front().name, "failed_solves");
+  EXPECT_EQ(run.statistics.incidents.front().count, 81.0);
   std::filesystem::remove(plant);
 }
 

@@ -22,6 +22,7 @@
 #include "framework/recorder.hpp"
 #include "framework/state_space.hpp"
 #include "framework/study.hpp"
+#include "tests/temporary_folder.hpp"
 
 namespace hpsim {
 namespace {
@@ -79,18 +80,7 @@ bool in_child_with_file_limit(rlim_t limit, const std::function<bool()>& body) {
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-class OutputFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    folder_ =
-        fs::temp_directory_path() / ("hpsim-outputs-" + test + "-" + std::to_string(::getpid()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  fs::path folder_;
-};
+class OutputFiles : public hpsim::testing::TemporaryFolderTest {};
 
 TEST_F(OutputFiles, ASymbolicLinkIsFollowedAndStaysALink) {
   fs::create_directories(folder_ / "data");

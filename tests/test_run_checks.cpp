@@ -15,6 +15,7 @@
 #include "framework/system.hpp"
 #include "solvers/simulator.hpp"
 #include "solvers/static_equilibrium.hpp"
+#include "tests/cli_harness.hpp"
 #include "tests/simulation_run.hpp"
 
 namespace hpsim {
@@ -42,14 +43,8 @@ namespace {
 
 void register_test_components() {
   static const bool registered = [] {
-    Registry::instance().set_origin("tests/test_run_checks.cpp");
-    Registry::instance().add({"test.root_law_volume",
-                              RootLawVolume::kDescription,
-                              [](Builder& b) -> std::unique_ptr<Component> {
-                                return std::make_unique<RootLawVolume>(b);
-                              },
-                              {}});
-    Registry::instance().set_origin("built-in");
+    testing::register_test_component<RootLawVolume>("test.root_law_volume",
+                                                    "tests/test_run_checks.cpp");
     load_plugin(HPSIM_THROWING_PLUGIN);
     return true;
   }();
@@ -132,15 +127,8 @@ simulation: {t_end: 0.6 s, output_interval: 1 ms, start: equilibrium}
   EXPECT_EQ(outcome.statistics.zero_crossing_events, 1);
 }
 
-const char* const kDrainedVolume = R"(
-components:
-  pump: {type: hydraulic.flow_source, flow: -1 L/min}
-  tank: {type: hydraulic.volume, volume: 1 L, p0: 2 bar, bulk_modulus: 1.5 GPa}
-connections:
-  - [pump.a, tank.a]
-outputs: {p: tank.a}
-simulation: {t_end: 2 s}
-)";
+const std::string kDrainedVolume =
+    testing::read_text(std::string(HPSIM_SOURCE_DIR) + "/tests/data/drained_volume.yaml");
 
 TEST(PhysicalRanges, AVolumeDrawnBelowItsVapourPressureWarnsOnceWithTheCrossingTime) {
   const Outcome outcome = run_text(kDrainedVolume);
@@ -158,7 +146,7 @@ TEST(PhysicalRanges, AVolumeDrawnBelowItsVapourPressureWarnsOnceWithTheCrossingT
   EXPECT_LE(violation.value, vapour);
   EXPECT_LT(violation.worst_value, violation.value);  // it kept falling
   for (const char* part :
-       {"checks.yaml:4:3", "component 'tank' (hydraulic.volume)", "pressure at port a",
+       {"checks.yaml:5:3", "component 'tank' (hydraulic.volume)", "pressure at port a",
         ">= 2000 Pa", "crossed the bound near t = 0.00792"}) {
     EXPECT_TRUE(contains(outcome.warnings.front(), part))
         << part << " in " << outcome.warnings.front();
@@ -197,15 +185,15 @@ simulation: {t_end: 2 s}
   EXPECT_FALSE(contains(error, "raise simulation.max_steps")) << error;
 }
 
-TEST(PhysicalRanges, AStrokePastItsEndStopIsAViolation) {
-  // 200 kg hanging from a damper whose chambers are joined: it sinks onto the stop,
-  // which carries it with 20 um of penetration, far within the 1 mm tolerance; a
-  // stiffness of 1e5 N/m needs 20 mm.
-  const std::string damper = R"(
+// 200 kg hanging from a through-rod damper whose chambers an orifice joins: it sinks until
+// the end stop carries it.
+std::string hanging_load(const std::string& stop_stiffness, const std::string& simulation) {
+  return R"(
 components:
   frame: {type: translational.ground}
   cylinder: {type: hydraulic.cylinder, piston_diameter: 50 mm, rod_diameter: 20 mm,
-             through_rod: true, stroke: 0.1 m, p0: 20 bar, stop_stiffness: STOP}
+             through_rod: true, stroke: 0.1 m, p0: 20 bar, stop_stiffness: )" +
+         stop_stiffness + R"(}
   orifice: {type: hydraulic.orifice, diameter: 3 mm}
   load: {type: translational.mass, mass: 200 kg, gravity: true}
 connections:
@@ -214,12 +202,15 @@ connections:
   - [cylinder.rebound, orifice.a]
   - [cylinder.compression, orifice.b]
 outputs: {z: cylinder.z}
-simulation: {t_end: 3 s}
-)";
-  auto with_stop = [&](const std::string& stiffness) {
-    std::string text = damper;
-    text.replace(text.find("STOP"), 4, stiffness);
-    return run_text(text);
+simulation: )" +
+         simulation + "\n";
+}
+
+TEST(PhysicalRanges, AStrokePastItsEndStopIsAViolation) {
+  // The default stop carries the load with 20 um of penetration, far within the 1 mm
+  // tolerance; a stiffness of 1e5 N/m needs 20 mm.
+  auto with_stop = [](const std::string& stiffness) {
+    return run_text(hanging_load(stiffness, "{t_end: 3 s}"));
   };
   const Outcome stiff = with_stop("1e8 N/m");
   EXPECT_TRUE(stiff.error.empty()) << stiff.error;
@@ -347,20 +338,7 @@ simulation: {t_end: 1 s, start: equilibrium}
 }
 
 TEST(Failures, ASettleEndingOnAnEndStopSaysSo) {
-  const Outcome outcome = run_text(R"(
-components:
-  frame: {type: translational.ground}
-  cylinder: {type: hydraulic.cylinder, piston_diameter: 50 mm, rod_diameter: 20 mm,
-             through_rod: true, stroke: 0.1 m, p0: 20 bar}
-  orifice: {type: hydraulic.orifice, diameter: 3 mm}
-  load: {type: translational.mass, mass: 200 kg, gravity: true}
-connections:
-  - [frame.p, cylinder.body]
-  - [cylinder.rod, load.p]
-  - [cylinder.rebound, orifice.a]
-  - [cylinder.compression, orifice.b]
-simulation: {t_end: 0.1 s, start: settle}
-)");
+  const Outcome outcome = run_text(hanging_load("1e8 N/m", "{t_end: 0.1 s, start: settle}"));
   EXPECT_TRUE(outcome.error.empty()) << outcome.error;
   ASSERT_FALSE(outcome.warnings.empty());
   EXPECT_TRUE(contains(outcome.warnings.front(),

@@ -16,6 +16,7 @@
 #include "framework/interruption.hpp"
 #include "framework/model.hpp"
 #include "framework/study.hpp"
+#include "tests/temporary_folder.hpp"
 
 namespace hpsim {
 namespace {
@@ -177,13 +178,10 @@ TEST(StudyLoader, TheStudiesOfTheRepositoryStillLoad) {
   }
 }
 
-class CaseResults : public ::testing::Test {
+class CaseResults : public hpsim::testing::TemporaryFolderTest {
  protected:
   void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    folder_ =
-        fs::temp_directory_path() / ("hpsim-results-" + test + "-" + std::to_string(::getpid()));
-    fs::remove_all(folder_);
+    TemporaryFolderTest::SetUp();
     study_ =
         load_study_from_string("variants:\n" + kVariant +
                                    "metrics: [{output: x, name: x_rms}, {output: x, name: x_max, "
@@ -192,7 +190,6 @@ class CaseResults : public ::testing::Test {
     case_ = study_.cases().at(0);
     fs::create_directories(case_folder());
   }
-  void TearDown() override { fs::remove_all(folder_); }
   fs::path case_folder() const { return folder_ / "cases" / case_.name; }
   // read_case() of the case after `file` in its folder is given `text`.
   std::optional<CaseResult> read_with(const std::string& file, const std::string& text) {
@@ -200,7 +197,6 @@ class CaseResults : public ::testing::Test {
     return read_case(study_, case_, folder_.string());
   }
 
-  fs::path folder_;
   Study study_;
   StudyCase case_;
 };

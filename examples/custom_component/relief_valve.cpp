@@ -43,6 +43,10 @@ class ReliefValve final : public ComponentBase<ReliefValve> {
     outlet_ = b.port("outlet", Domain::kHydraulic, "tank side");
     lift_ = b.differential("x", "m", 0.0, 1e-3, "poppet lift");
     speed_ = b.differential("v", "m/s", 0.0, 0.1, "poppet velocity");
+    // The contacts let the poppet into its seat and stop by tens of micrometres under load;
+    // a tenth of a millimetre more means the contact law is being pushed past its use.
+    b.range(lift_, Bounds::closed(0.0, max_lift_), 0.1e-3,
+            "the poppet moves between its seat and its stop", "0 <= x <= max_lift (within 0.1 mm)");
     flow_ = b.observable("flow", "m^3/s", "flow from inlet to outlet");
   }
 

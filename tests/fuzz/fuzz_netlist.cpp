@@ -12,19 +12,12 @@
 #include "framework/plugin.hpp"
 #include "framework/system.hpp"
 #include "framework/units.hpp"
+#include "tests/fuzz/exercise_netlist.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const hpsim::Model model = hpsim::load_model_from_string(
-        text, std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/fuzz.yaml");
-    hpsim::System system(model);
-    std::vector<double> residual(static_cast<std::size_t>(system.size()));
-    std::vector<double> values(system.nonzeros());
-    system.residual(model.settings.t_start, system.start_y().data(), system.start_yp().data(),
-                    residual.data());
-    system.jacobian(model.settings.t_start, system.start_y().data(), system.start_yp().data(), 1.0,
-                    values.data());
+    hpsim::fuzz::exercise_netlist(text);
   } catch (const hpsim::ModelError&) {
   } catch (const hpsim::UnitError&) {
   } catch (const hpsim::ExpressionError&) {
