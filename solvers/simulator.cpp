@@ -184,76 +184,17 @@ class Integrator {
  public:
   Integrator(System& system, const SimulationSettings& settings, RunMonitor* monitor)
       : system_(system), settings_(settings), monitor_(monitor) {
-    data_.system = &system;
-    const auto n = static_cast<sunindextype>(system.size());
-    if (n == 0) throw SimulationError("the model has no unknowns to integrate");
-    check_time_resolution();
-    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
-    y_ = N_VNew_Serial(n, context_);
-    yp_ = N_VNew_Serial(n, context_);
-    output_y_ = N_VNew_Serial(n, context_);
-    output_yp_ = N_VNew_Serial(n, context_);
-    weights_ = N_VNew_Serial(n, context_);
-    std::vector<double> start = system.start_y();
-    if (settings.start_at_equilibrium) solve_static_equilibrium(system, settings.t_start, start);
-    std::copy(start.begin(), start.end(), N_VGetArrayPointer(y_));
-    std::copy(system.start_yp().begin(), system.start_yp().end(), N_VGetArrayPointer(yp_));
-    ida_ = IDACreate(context_);
-    check(IDASetErrHandlerFn(ida_, error_handler, &data_), "IDASetErrHandlerFn");
-    data_.max_wall = settings.max_wall;
-    check(IDAInit(ida_, residual_callback, settings.t_start, y_, yp_), "IDAInit");
-    check(IDASetUserData(ida_, &data_), "IDASetUserData");
-    N_Vector atol = N_VNew_Serial(n, context_);
-    for (sunindextype i = 0; i < n; ++i) {
-      N_VGetArrayPointer(atol)[i] = settings.atol * system.nominal()[i];
+    // A destructor does not run for a constructor that throws (a static-equilibrium solve
+    // that fails, a bad setting): what was made so far is released here.
+    try {
+      set_up();
+    } catch (...) {
+      release();
+      throw;
     }
-    check(IDASVtolerances(ida_, settings.rtol, atol), "IDASVtolerances");
-    N_VDestroy(atol);
-    N_Vector id = N_VNew_Serial(n, context_);
-    std::copy(system.differential().begin(), system.differential().end(), N_VGetArrayPointer(id));
-    check(IDASetId(ida_, id), "IDASetId");
-    // Algebraic unknowns follow the states: leaving them out of the local error test
-    // (forces, signals such as a measured acceleration) keeps the step set by the states.
-    // A model without states keeps them in, or nothing would limit its step.
-    const bool has_states = std::any_of(system.differential().begin(), system.differential().end(),
-                                        [](double d) { return d > 0.5; });
-    if (has_states && !std::getenv("HPSIM_NOSUPPRESS"))
-      check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
-    N_VDestroy(id);
-    check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
-    if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");
-    if (settings.initial_step > 0)
-      check(IDASetInitStep(ida_, settings.initial_step), "IDASetInitStep");
-    if (system.num_zero_crossings() > 0) {
-      init_roots();
-    }
-    data_.sparse = settings.linear_solver == "klu" ||
-                   (settings.linear_solver == "auto" && n > kDenseThreshold);
-    if (data_.sparse) {
-      matrix_ =
-          SUNSparseMatrix(n, n, static_cast<sunindextype>(system.nonzeros()), CSC_MAT, context_);
-      solver_ = SUNLinSol_KLU(y_, matrix_, context_);
-      statistics_.linear_solver = "klu";
-    } else {
-      matrix_ = SUNDenseMatrix(n, n, context_);
-      solver_ = SUNLinSol_Dense(y_, matrix_, context_);
-      data_.sparse_values.resize(system.nonzeros());
-      statistics_.linear_solver = "dense";
-    }
-    check(IDASetLinearSolver(ida_, solver_, matrix_), "IDASetLinearSolver");
-    check(IDASetJacFn(ida_, jacobian_callback), "IDASetJacFn");
-    statistics_.unknowns = system.size();
-    statistics_.nonzeros = system.nonzeros();
-    first_violation_.assign(system.range_checks().size(), -1);
   }
 
-  ~Integrator() {
-    IDAFree(&ida_);
-    SUNLinSolFree(solver_);
-    SUNMatDestroy(matrix_);
-    for (N_Vector vector : {y_, yp_, output_y_, output_yp_, weights_}) N_VDestroy(vector);
-    SUNContext_Free(&context_);
-  }
+  ~Integrator() { release(); }
 
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
@@ -363,6 +304,87 @@ class Integrator {
   }
 
  private:
+  // Creates IDA and its solver, the vectors, and the start state.
+  void set_up() {
+    System& system = system_;
+    const SimulationSettings& settings = settings_;
+    data_.system = &system;
+    const auto n = static_cast<sunindextype>(system.size());
+    if (n == 0) throw SimulationError("the model has no unknowns to integrate");
+    check_time_resolution();
+    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    y_ = N_VNew_Serial(n, context_);
+    yp_ = N_VNew_Serial(n, context_);
+    output_y_ = N_VNew_Serial(n, context_);
+    output_yp_ = N_VNew_Serial(n, context_);
+    weights_ = N_VNew_Serial(n, context_);
+    std::vector<double> start = system.start_y();
+    if (settings.start_at_equilibrium) solve_static_equilibrium(system, settings.t_start, start);
+    std::copy(start.begin(), start.end(), N_VGetArrayPointer(y_));
+    std::copy(system.start_yp().begin(), system.start_yp().end(), N_VGetArrayPointer(yp_));
+    ida_ = IDACreate(context_);
+    check(IDASetErrHandlerFn(ida_, error_handler, &data_), "IDASetErrHandlerFn");
+    data_.max_wall = settings.max_wall;
+    check(IDAInit(ida_, residual_callback, settings.t_start, y_, yp_), "IDAInit");
+    check(IDASetUserData(ida_, &data_), "IDASetUserData");
+    N_Vector atol = N_VNew_Serial(n, context_);
+    for (sunindextype i = 0; i < n; ++i) {
+      N_VGetArrayPointer(atol)[i] = settings.atol * system.nominal()[i];
+    }
+    check(IDASVtolerances(ida_, settings.rtol, atol), "IDASVtolerances");
+    N_VDestroy(atol);
+    N_Vector id = N_VNew_Serial(n, context_);
+    std::copy(system.differential().begin(), system.differential().end(), N_VGetArrayPointer(id));
+    check(IDASetId(ida_, id), "IDASetId");
+    // Algebraic unknowns follow the states: leaving them out of the local error test
+    // (forces, signals such as a measured acceleration) keeps the step set by the states.
+    // A model without states keeps them in, or nothing would limit its step.
+    const bool has_states = std::any_of(system.differential().begin(), system.differential().end(),
+                                        [](double d) { return d > 0.5; });
+    if (has_states && !std::getenv("HPSIM_NOSUPPRESS"))
+      check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
+    N_VDestroy(id);
+    check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
+    if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");
+    if (settings.initial_step > 0)
+      check(IDASetInitStep(ida_, settings.initial_step), "IDASetInitStep");
+    if (system.num_zero_crossings() > 0) {
+      init_roots();
+    }
+    data_.sparse = settings.linear_solver == "klu" ||
+                   (settings.linear_solver == "auto" && n > kDenseThreshold);
+    if (data_.sparse) {
+      matrix_ =
+          SUNSparseMatrix(n, n, static_cast<sunindextype>(system.nonzeros()), CSC_MAT, context_);
+      solver_ = SUNLinSol_KLU(y_, matrix_, context_);
+      statistics_.linear_solver = "klu";
+    } else {
+      matrix_ = SUNDenseMatrix(n, n, context_);
+      solver_ = SUNLinSol_Dense(y_, matrix_, context_);
+      data_.sparse_values.resize(system.nonzeros());
+      statistics_.linear_solver = "dense";
+    }
+    check(IDASetLinearSolver(ida_, solver_, matrix_), "IDASetLinearSolver");
+    check(IDASetJacFn(ida_, jacobian_callback), "IDASetJacFn");
+    statistics_.unknowns = system.size();
+    statistics_.nonzeros = system.nonzeros();
+    first_violation_.assign(system.range_checks().size(), -1);
+  }
+
+  // Each release ignores what was never made.
+  void release() {
+    IDAFree(&ida_);
+    if (solver_ != nullptr) SUNLinSolFree(solver_);
+    if (matrix_ != nullptr) SUNMatDestroy(matrix_);
+    for (N_Vector vector : {y_, yp_, output_y_, output_yp_, weights_}) {
+      if (vector != nullptr) N_VDestroy(vector);
+    }
+    if (context_ != nullptr) SUNContext_Free(&context_);
+    solver_ = nullptr;
+    matrix_ = nullptr;
+    y_ = yp_ = output_y_ = output_yp_ = weights_ = nullptr;
+  }
+
   static bool same_time(double a, double b) {
     return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
   }
