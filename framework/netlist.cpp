@@ -1388,13 +1388,21 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
       fail(target, fmt::format("{}: unknown component '{}' in '{}'", role, head, text));
     }
     const Scope& inner = *sub->second;
-    if (tail.find('.') == std::string::npos && inner.components.count(tail) == 0) {
+    // The last name of a path is one of the subsystem's outputs, even where a component
+    // inside it has the same name ("controller.command" of a subsystem whose output
+    // `command` is its component `command`'s signal).
+    if (tail.find('.') == std::string::npos) {
       auto found = inner.outputs.find(tail);
       if (found == inner.outputs.end()) {
         std::vector<std::string> available;
         for (const auto& [output_name, output] : inner.outputs) available.push_back(output_name);
-        fail(target, fmt::format("{}: subsystem '{}' ({}) has no output '{}' (outputs: {})", role,
-                                 head, inner.file, tail, join(available)));
+        const std::string component_note =
+            inner.components.count(tail) > 0
+                ? fmt::format(" ('{}' is one of its components: name one of its items, '{}.{}.x')",
+                              tail, head, tail)
+                : "";
+        fail(target, fmt::format("{}: subsystem '{}' ({}) has no output '{}'{} (outputs: {})", role,
+                                 head, inner.file, tail, component_note, join(available)));
       }
       Output output = found->second;
       output.name = name;

@@ -200,6 +200,29 @@ outputs: {f: sd.tension}
   EXPECT_NE(message.find("has no output 'tension' (outputs: force)"), std::string::npos) << message;
 }
 
+TEST_F(Subsystems, AnOutputNamedLikeAComponentInsideIsTheOutput) {
+  // models/controllers/excitation.yaml: output `command` is component `command`'s signal.
+  write("parts/source.yaml", R"(subsystem: source
+components:
+  command: {type: signal.constant, value: 2.5}
+outputs:
+  command: command.y
+)");
+  const Model model = load_model(write("p6.yaml", R"(components:
+  driver: {subsystem: parts/source.yaml}
+outputs: {u: driver.command}
+)"));
+  ASSERT_EQ(model.outputs.size(), 1u);
+  EXPECT_EQ(model.components[model.outputs[0].component].name, "driver.command");
+  const std::string message = error_of(write("p7.yaml", R"(components:
+  driver: {subsystem: parts/source.yaml}
+outputs: {u: driver.missing}
+)"));
+  EXPECT_NE(message.find("subsystem 'driver'"), std::string::npos) << message;
+  EXPECT_NE(message.find("has no output 'missing' (outputs: command)"), std::string::npos)
+      << message;
+}
+
 TEST_F(Subsystems, ASubsystemThatIncludesItselfIsAnError) {
   write("parts/loop.yaml", R"(subsystem: loop
 components:
