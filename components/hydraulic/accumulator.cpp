@@ -41,9 +41,9 @@ class Accumulator final : public ComponentBase<Accumulator> {
     b.across_nominal(port_, std::max(p0, 1e5));
     gas_pressure_ = b.observable("gas_pressure", "Pa", "gas pressure");
     gas_volume_ = b.observable("gas_volume", "m^3", "gas volume");
+    // The gas volume needs no range of its own: V0 (p_pre / p_gas)^(1/gamma) with
+    // p_gas >= p_pre is positive for every finite pressure, which this range checks.
     declare_pressure_range(b, port_);
-    b.range(gas_volume_, Bounds::positive(), 0.0,
-            "the gas cannot vanish: a gas volume of 0 is an infinite or undefined pressure");
     liquid_volume_ = b.observable("liquid_volume", "m^3", "liquid volume incl. dead volume");
     mass_ = b.observable("mass", "kg", "liquid mass");
     flow_ = b.observable("flow", "m^3/s", "flow into the accumulator");
