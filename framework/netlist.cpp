@@ -1533,12 +1533,18 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
             settings.linear_solver != "dense") {
           fail(it->second, "linear_solver must be auto, klu or dense");
         }
+      } else if (key == "klu_ordering") {
+        static const std::vector<std::string> kOrderings = {"amd", "colamd", "natural"};
+        const auto found = std::find(kOrderings.begin(), kOrderings.end(), it->second.Scalar());
+        if (found == kOrderings.end())
+          fail(it->second, "klu_ordering must be amd, colamd or natural");
+        settings.klu_ordering = static_cast<int>(found - kOrderings.begin());
       } else {
         fail(it->first,
              fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
                          "output_interval, rtol, atol, max_step, initial_step, max_wall, "
-                         "max_steps, max_rows, on_violation, linear_solver, start, settle_time, "
-                         "settle_damping)",
+                         "max_steps, max_rows, on_violation, linear_solver, klu_ordering, start, "
+                         "settle_time, settle_damping)",
                          key));
       }
     }

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
+#include <random>
 
 #include "framework/interruption.hpp"
 #include "framework/local_jacobian.hpp"
@@ -17,9 +19,9 @@ System::System(const Model& model) : model_(model) {
   throw_if_interrupted("while assembling the system");
   build_slots();
   throw_if_interrupted("while assembling the system");
+  find_damped_velocities();
   build_pattern();
   throw_if_interrupted("while assembling the system");
-  find_damped_velocities();
   rank_sampled_components();
   build_range_checks();
   find_unconnected_ports();
@@ -522,14 +524,126 @@ void System::build_slots() {
 }
 
 void System::build_pattern() {
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    detect_structure(c);
+    if (c % 1024 == 1023) throw_if_interrupted("while finding the Jacobian's structure");
+  }
+  assemble_pattern();
+}
+
+void System::detect_structure(std::size_t slot_index) {
+  Slot& slot = slots_[slot_index];
+  const std::size_t num_vars = slot.global_var.size();
+  const std::size_t num_rows = slot.global_row.size();
+  slot.structure.assign(num_rows * num_vars, 0);
+  const auto mark = [&](int row, int var, double value) {
+    if (value != 0.0) slot.structure[static_cast<std::size_t>(row) * num_vars + var] = 1;
+  };
+  const double t = model_.settings.t_start;
+  for (const std::vector<double>& modes : reachable_modes(slot_index)) {
+    sample_structure(slot_index, t, modes.data(), mark);
+  }
+}
+
+std::vector<std::vector<double>> System::reachable_modes(std::size_t slot_index) {
+  // The start modes and those its switches lead to, firing each zero crossing of each
+  // mode found so far (a tyre's contact, a valve open or shut), a few at most.
+  constexpr std::size_t kMostModes = 8;
+  const Slot& slot = slots_[slot_index];
+  const Declaration& declaration = slot.instance->component->declaration();
+  const auto first = modes_.begin() + slot.mode_offset;
+  std::vector<std::vector<double>> found{
+      std::vector<double>(first, first + static_cast<std::ptrdiff_t>(declaration.modes.size()))};
+  gather(slot, start_y_.data(), start_yp_.data());
+  for (std::size_t k = 0; k < found.size() && found.size() < kMostModes; ++k) {
+    for (std::size_t crossing = 0; crossing < declaration.zero_crossings.size(); ++crossing) {
+      std::vector<double> next = found[k];
+      const LocalState state(slot.layout, model_.settings.t_start, local_y_.data(),
+                             local_yp_.data(), local_r_.data(), found[k].data(), nullptr);
+      Modes modes(next);
+      try {
+        slot.instance->component->on_zero_crossing(static_cast<int>(crossing), 1, state, modes);
+      } catch (...) {
+        continue;  // the run reports it if the switch ever happens
+      }
+      if (std::find(found.begin(), found.end(), next) == found.end() && found.size() < kMostModes)
+        found.push_back(std::move(next));
+    }
+  }
+  return found;
+}
+
+template <class Mark>
+void System::sample_structure(std::size_t slot_index, double t, const double* modes, Mark& mark) {
+  Slot& slot = slots_[slot_index];
+  const std::size_t num_vars = slot.global_var.size();
+  const Component& component = *slot.instance->component;
+  // The same states for every run of a model: the pattern, and so the factorization's
+  // rounding, never differ between runs.
+  std::mt19937_64 random(0x5eed + slot_index);
+  std::normal_distribution<double> normal;
+  // The start state, then states in mirrored pairs around it (start +- delta), so that a
+  // law branching on a sign (a load clipped at 0) shows both branches; deltas of a tenth,
+  // a half and twice the nominal values in turn, so that a law saturating near its nominal
+  // value (a spool at its stroke) is seen inside and beyond; until a few pairs in a row
+  // add nothing, so a law whose branches hide entries gets more states.
+  constexpr int kQuietPairs = 3, kMostPairs = 16;
+  constexpr std::array<double, 3> kSpreads = {0.1, 0.5, 2.0};
+  std::vector<double> delta_y(num_vars, 0.0), delta_yp(num_vars, 0.0);
+  int quiet = 0;
+  for (int sample = 0; sample < 2 * kMostPairs + 1 && quiet < 2 * kQuietPairs; ++sample) {
+    const auto before = std::count(slot.structure.begin(), slot.structure.end(), 1);
+    const bool mirrored = sample % 2 == 0 && sample > 0;
+    for (std::size_t j = 0; j < num_vars; ++j) {
+      const int unknown = slot.global_var[j];
+      if (sample > 0 && !mirrored) {
+        const double spread = kSpreads[static_cast<std::size_t>(sample / 2) % kSpreads.size()];
+        delta_y[j] = spread * nominal_[unknown] * normal(random);
+        delta_yp[j] = spread * nominal_[unknown] * normal(random);
+      }
+      const double sign = mirrored ? -1.0 : 1.0;
+      local_y_[j] = start_y_[unknown] + sign * delta_y[j];
+      local_yp_[j] = start_yp_[unknown] + sign * delta_yp[j];
+    }
+    // An irrational-looking cj: dF/dy and cj dF/dy' do not cancel by accident.
+    const double cj = sample == 0 ? 1.0 : 1.0 + 971.3 * std::fabs(normal(random));
+    try {
+      // With a settle's damping too: a component that damps itself then has entries more.
+      if (num_vars <= 4) {
+        evaluate_local_jacobian(component, slot.layout, t, local_y_.data(), local_yp_.data(), modes,
+                                cj, small_y_, small_yp_, small_r_, mark, 1.0);
+      } else {
+        evaluate_local_jacobian(component, slot.layout, t, local_y_.data(), local_yp_.data(), modes,
+                                cj, large_y_, large_yp_, large_r_, mark, 1.0);
+      }
+    } catch (const InterruptedError&) {
+      throw;
+    } catch (...) {
+      // A state the component cannot take (a sqrt of a negative value it guards by
+      // throwing) says nothing about the structure; the run finds any entry missed here.
+    }
+    quiet = std::count(slot.structure.begin(), slot.structure.end(), 1) > before ? 0 : quiet + 1;
+  }
+}
+
+void System::assemble_pattern() {
   const std::size_t n = start_y_.size();
   std::vector<std::vector<std::int64_t>> rows_of_column(n);
+  // The settle's damping goes on the diagonal of each damped velocity. No other entry is
+  // added: an entry that is structurally there but always 0 (an imposer's equation on its
+  // own flow) would let KLU's block-triangular ordering pivot on it.
+  for (int var : damped_) rows_of_column[var].push_back(var);
   for (const Slot& slot : slots_) {
-    for (int var : slot.global_var) {
-      for (int row : slot.global_row) rows_of_column[var].push_back(row);
+    const std::size_t num_vars = slot.global_var.size();
+    for (std::size_t i = 0; i < slot.global_row.size(); ++i) {
+      for (std::size_t j = 0; j < num_vars; ++j) {
+        if (slot.structure[i * num_vars + j])
+          rows_of_column[slot.global_var[j]].push_back(slot.global_row[i]);
+      }
     }
   }
   column_starts_.assign(n + 1, 0);
+  row_indices_.clear();
   for (std::size_t col = 0; col < n; ++col) {
     auto& rows = rows_of_column[col];
     std::sort(rows.begin(), rows.end());
@@ -540,9 +654,10 @@ void System::build_pattern() {
   for (Slot& slot : slots_) {
     const std::size_t num_rows = slot.global_row.size();
     const std::size_t num_vars = slot.global_var.size();
-    slot.jacobian_position.resize(num_rows * num_vars);
+    slot.jacobian_position.assign(num_rows * num_vars, -1);
     for (std::size_t i = 0; i < num_rows; ++i) {
       for (std::size_t j = 0; j < num_vars; ++j) {
+        if (!slot.structure[i * num_vars + j]) continue;
         const int col = slot.global_var[j];
         const auto first = row_indices_.begin() + column_starts_[col];
         const auto last = row_indices_.begin() + column_starts_[col + 1];
@@ -551,6 +666,8 @@ void System::build_pattern() {
       }
     }
   }
+  damped_position_.clear();
+  for (int var : damped_) damped_position_.push_back(diagonal_position(var));
 }
 
 void System::find_damped_velocities() {
@@ -559,13 +676,14 @@ void System::find_damped_velocities() {
         i < num_nets() && differential_[i] > 0.5 &&
         (nets_[i].domain == Domain::kTranslational || nets_[i].domain == Domain::kRotational);
     if (!mechanical_net && !kinetic_[i]) continue;
-    const auto first = row_indices_.begin() + column_starts_[i];
-    const auto last = row_indices_.begin() + column_starts_[i + 1];
-    const auto diagonal = std::lower_bound(first, last, i);
-    if (diagonal == last || *diagonal != i) continue;  // no self-term: nothing to damp through
     damped_.push_back(i);
-    damped_position_.push_back(diagonal - row_indices_.begin());
   }
+}
+
+std::int64_t System::diagonal_position(int unknown) const {
+  const auto first = row_indices_.begin() + column_starts_[unknown];
+  const auto last = row_indices_.begin() + column_starts_[unknown + 1];
+  return std::lower_bound(first, last, unknown) - row_indices_.begin();
 }
 
 void System::gather(const Slot& slot, const double* y, const double* yp) {
@@ -643,39 +761,59 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
 }
 
 template <class D>
-void System::local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
+void System::local_jacobian(std::size_t slot_index, double t, double cj, std::vector<D>& ys,
                             std::vector<D>& yps, std::vector<D>& rs, double* values) {
+  const Slot& slot = slots_[slot_index];
   const int num_vars = slot.layout.num_vars();
   const std::int64_t* positions = slot.jacobian_position.data();
   evaluate_local_jacobian(
       *slot.instance->component, slot.layout, t, local_y_.data(), local_yp_.data(),
       modes_.data() + slot.mode_offset, cj, ys, yps, rs,
-      [&](int row, int var, double value) { values[positions[row * num_vars + var]] += value; },
+      [&](int row, int var, double value) {
+        const std::int64_t position = positions[row * num_vars + var];
+        if (position >= 0) {
+          values[position] += value;
+        } else if (value != 0.0) {
+          grown_.push_back(LocalEntry{slot_index, row, var});
+        }
+      },
       settling_ ? settling_damping_ : 0.0);
 }
 
-bool System::jacobian(double time, const double* y, const double* yp, double cj, double* values) {
+bool System::jacobian(double time, const double* y, const double* yp, double cj,
+                      std::vector<double>& values) {
   const double t = settling_ ? frozen_time_ : time;
-  std::fill(values, values + row_indices_.size(), 0.0);
+  values.assign(row_indices_.size(), 0.0);
   const Slot* current = nullptr;
   try {
-    for (const Slot& slot : slots_) {
-      current = &slot;
-      gather(slot, y, yp);
-      if (slot.global_var.size() <= 4) {
-        local_jacobian(slot, t, cj, small_y_, small_yp_, small_r_, values);
+    for (std::size_t c = 0; c < slots_.size(); ++c) {
+      current = &slots_[c];
+      gather(slots_[c], y, yp);
+      if (slots_[c].global_var.size() <= 4) {
+        local_jacobian(c, t, cj, small_y_, small_yp_, small_r_, values.data());
       } else {
-        local_jacobian(slot, t, cj, large_y_, large_yp_, large_r_, values);
+        local_jacobian(c, t, cj, large_y_, large_yp_, large_r_, values.data());
       }
     }
   } catch (...) {
     component_failed(*current, "Jacobian", t);
   }
+  if (!grown_.empty()) {
+    // A branch the structure's detection did not reach: take its entries into the pattern
+    // and evaluate again in the grown one.
+    for (const LocalEntry& entry : grown_) {
+      Slot& slot = slots_[entry.slot];
+      slot.structure[static_cast<std::size_t>(entry.row) * slot.global_var.size() + entry.var] = 1;
+    }
+    grown_.clear();
+    assemble_pattern();
+    ++pattern_version_;
+    return jacobian(time, y, yp, cj, values);
+  }
   if (settling_) {
     for (std::int64_t position : damped_position_) values[position] += settling_damping_;
   }
-  const std::size_t count = row_indices_.size();
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = 0; k < values.size(); ++k) {
     if (!std::isfinite(values[k])) {
       locate_non_finite_jacobian(t, cj, y, yp);
       return false;

@@ -76,9 +76,15 @@ class System {
   // The residual component by component through local buffers, recording the first
   // non-finite value: the slow path that names the culprit.
   bool residual_checked(double t, const double* y, const double* yp, double* r);
-  // CSC values of dF/dy + cj dF/dy' in the pattern below. Returns false if an entry is
-  // not finite; first_non_finite() then names the component and the entry.
-  bool jacobian(double t, const double* y, const double* yp, double cj, double* values);
+  // CSC values of dF/dy + cj dF/dy' in the pattern below, into `values` (resized to
+  // nonzeros()). Returns false if an entry is not finite; first_non_finite() then names
+  // the component and the entry. An entry outside the pattern that turns out nonzero (a
+  // branch of a component's law the detection did not see) grows the pattern, and
+  // pattern_version() changes: a caller that keeps the pattern must take the new one.
+  bool jacobian(double t, const double* y, const double* yp, double cj,
+                std::vector<double>& values);
+  // Changes whenever the pattern grows.
+  int pattern_version() const { return pattern_version_; }
   const std::vector<std::int64_t>& column_starts() const { return column_starts_; }
   const std::vector<std::int64_t>& row_indices() const { return row_indices_; }
   std::size_t nonzeros() const { return row_indices_.size(); }
@@ -169,13 +175,29 @@ class System {
     std::vector<int> port_net;    // port -> net index (-1: unconnected optional input)
     int mode_offset = 0;
     int zero_crossing_offset = 0;
-    std::vector<std::int64_t> jacobian_position;  // local (row, var), row-major -> CSC slot
+    // Local (row, var), row-major: 1 where the component's Jacobian can be nonzero.
+    std::vector<char> structure;
+    // Local (row, var), row-major -> CSC slot; -1 outside the structure.
+    std::vector<std::int64_t> jacobian_position;
   };
 
   void build_nets();
   void remove_empty_nets();
   void build_slots();
+  // The structurally nonzero entries of each component's local Jacobian (see
+  // detect_structure), then the global pattern: their union, and the diagonal entries
+  // the settle's damping needs.
   void build_pattern();
+  // The entries of `slot`'s local Jacobian that can be nonzero: those nonzero, or not a
+  // number, at the start state and at random states around it, in its start modes.
+  void detect_structure(std::size_t slot_index);
+  // The component's start modes and the modes its switches lead to.
+  std::vector<std::vector<double>> reachable_modes(std::size_t slot_index);
+  // Marks the entries nonzero at the start state and random states around it, in `modes`.
+  template <class Mark>
+  void sample_structure(std::size_t slot_index, double t, const double* modes, Mark& mark);
+  void assemble_pattern();
+  std::int64_t diagonal_position(int unknown) const;
   void find_damped_velocities();
   void rank_sampled_components();
   // Evaluates the component in `slot` at (t, y, y') with its observables recorded into
@@ -199,7 +221,7 @@ class System {
   std::string row_name(int row) const;
   LocalState local_state(const Slot& slot, double t);
   template <class D>
-  void local_jacobian(const Slot& slot, double t, double cj, std::vector<D>& ys,
+  void local_jacobian(std::size_t slot_index, double t, double cj, std::vector<D>& ys,
                       std::vector<D>& yps, std::vector<D>& rs, double* values);
 
   const Model& model_;
@@ -221,6 +243,12 @@ class System {
   std::vector<int> damped_;                    // velocities the settling damps
   std::vector<std::int64_t> damped_position_;  // their diagonal's place in the CSC values
   std::vector<std::int64_t> column_starts_, row_indices_;
+  int pattern_version_ = 0;
+  struct LocalEntry {
+    std::size_t slot;
+    int row, var;
+  };
+  std::vector<LocalEntry> grown_;  // nonzero entries found outside the pattern
   std::vector<double> modes_;
   std::vector<int> sample_rank_;         // per component; 0 for those not sampled
   std::vector<double> observed_inputs_;  // one sampled component's, at its hit

@@ -15,8 +15,8 @@ namespace hpsim {
 namespace {
 Eigen::MatrixXd dense_jacobian(System& system, double t, const std::vector<double>& y,
                                const std::vector<double>& yp, double cj) {
-  std::vector<double> values(system.nonzeros());
-  system.jacobian(t, y.data(), yp.data(), cj, values.data());
+  std::vector<double> values;
+  system.jacobian(t, y.data(), yp.data(), cj, values);
   const int n = system.size();
   Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(n, n);
   for (int col = 0; col < n; ++col) {

@@ -36,7 +36,9 @@ struct CallbackData {
   double max_wall = 0.0;  // s; 0: no limit
   long residuals = 0;
   bool sparse = true;
-  std::vector<double> sparse_values;  // dense path: CSC values before scattering
+  std::vector<double> sparse_values;  // the Jacobian's CSC values, as System gives them
+  SUNLinearSolver solver = nullptr;   // KLU, told when the pattern grows
+  int pattern_version = 0;            // of the pattern the matrix was made for
   std::exception_ptr exception;
   std::string last_ida_message;
 };
@@ -77,16 +79,20 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_
   System& system = *data->system;
   try {
     check_limits(*data, t);
-    bool finite = true;
+    const bool finite =
+        system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj, data->sparse_values);
     if (data->sparse) {
+      if (data->pattern_version != system.pattern_version()) {
+        // The pattern grew: a matrix of the new size, and a new symbolic analysis.
+        const auto nonzeros = static_cast<sunindextype>(system.nonzeros());
+        SUNLinSol_KLUReInit(data->solver, jacobian, nonzeros, SUNKLU_REINIT_FULL);
+        data->pattern_version = system.pattern_version();
+      }
       std::copy(system.column_starts().begin(), system.column_starts().end(),
                 SM_INDEXPTRS_S(jacobian));
       std::copy(system.row_indices().begin(), system.row_indices().end(), SM_INDEXVALS_S(jacobian));
-      finite = system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
-                               SM_DATA_S(jacobian));
+      std::copy(data->sparse_values.begin(), data->sparse_values.end(), SM_DATA_S(jacobian));
     } else {
-      finite = system.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), cj,
-                               data->sparse_values.data());
       SUNMatZero(jacobian);
       const auto& starts = system.column_starts();
       const auto& rows = system.row_indices();
@@ -249,12 +255,6 @@ class Integrator {
       const int flag =
           IDASolve(ida_, std::min(output_time(), t_stop), &t_reached, y_, yp_, IDA_ONE_STEP);
       if (flag < 0) fail(flag, "integration");
-      if (std::getenv("HPSIM_DEBUG")) {
-        fprintf(stderr, "STEP t=%.9g reached=%.9g flag=%d y=", t, t_reached, flag);
-        for (int i = 0; i < system_.size(); ++i)
-          fprintf(stderr, " %s=%.6g", system_.variable_name(i).c_str(), N_VGetArrayPointer(y_)[i]);
-        fprintf(stderr, "\n");
-      }
       // IDA counts max_steps within one call; taking one step per call, the count is ours.
       if (++steps_since_output_ > settings_.max_steps) {
         data_.last_ida_message =
@@ -341,8 +341,7 @@ class Integrator {
     // A model without states keeps them in, or nothing would limit its step.
     const bool has_states = std::any_of(system.differential().begin(), system.differential().end(),
                                         [](double d) { return d > 0.5; });
-    if (has_states && !std::getenv("HPSIM_NOSUPPRESS"))
-      check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
+    if (has_states) check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     N_VDestroy(id);
     check(IDASetMaxNumSteps(ida_, settings.max_steps), "IDASetMaxNumSteps");
     if (settings.max_step > 0) check(IDASetMaxStep(ida_, settings.max_step), "IDASetMaxStep");
@@ -357,11 +356,13 @@ class Integrator {
       matrix_ =
           SUNSparseMatrix(n, n, static_cast<sunindextype>(system.nonzeros()), CSC_MAT, context_);
       solver_ = SUNLinSol_KLU(y_, matrix_, context_);
+      check(SUNLinSol_KLUSetOrdering(solver_, settings.klu_ordering), "SUNLinSol_KLUSetOrdering");
+      data_.solver = solver_;
+      data_.pattern_version = system.pattern_version();
       statistics_.linear_solver = "klu";
     } else {
       matrix_ = SUNDenseMatrix(n, n, context_);
       solver_ = SUNLinSol_Dense(y_, matrix_, context_);
-      data_.sparse_values.resize(system.nonzeros());
       statistics_.linear_solver = "dense";
     }
     check(IDASetLinearSolver(ida_, solver_, matrix_), "IDASetLinearSolver");

@@ -36,6 +36,8 @@ struct Problem {
   // row indices, and where each entry's value sits in the system's values.
   std::vector<sunindextype> reduced_starts, reduced_rows;
   std::vector<std::int64_t> reduced_source;
+  int pattern_version = -1;                 // of the system pattern the reduced one was built from
+  SUNLinearSolver sparse_solver = nullptr;  // KLU, told when the pattern grows
 };
 
 // Systems up to this size are solved with dense LU: below it KLU's overhead dominates.
@@ -45,6 +47,9 @@ constexpr std::size_t kLargestDiagnosed = 3000;
 
 void build_reduced_pattern(Problem& problem) {
   const System& system = *problem.system;
+  problem.pattern_version = system.pattern_version();
+  problem.reduced_rows.clear();
+  problem.reduced_source.clear();
   problem.reduced_starts.assign(1, 0);
   for (const int col : problem.free_vars) {
     // Rows keep the system's order, so each column stays sorted.
@@ -96,7 +101,7 @@ void kinsol_error_handler(int /*code*/, const char* module, const char* function
 void evaluate_jacobian(Problem& problem, N_Vector u) {
   load_unknowns(problem, u);
   problem.system->jacobian(problem.t0, problem.y.data(), problem.yp.data(), 0.0,
-                           problem.jacobian_values.data());
+                           problem.jacobian_values);
 }
 
 // The Jacobian of the equations solved with respect to the free unknowns, dense.
@@ -122,6 +127,12 @@ int equilibrium_jacobian(N_Vector u, N_Vector, SUNMatrix jacobian, void* user, N
     throw_if_interrupted("during the static-equilibrium solve");
     evaluate_jacobian(problem, u);
     if (SUNMatGetID(jacobian) == SUNMATRIX_SPARSE) {
+      if (problem.pattern_version != problem.system->pattern_version()) {
+        build_reduced_pattern(problem);
+        const auto nonzeros = static_cast<sunindextype>(problem.reduced_rows.size());
+        if (SUNSparseMatrix_Reallocate(jacobian, nonzeros) != 0) return -1;
+        SUNLinSol_KLUReInit(problem.sparse_solver, jacobian, nonzeros, SUNKLU_REINIT_PARTIAL);
+      }
       std::copy(problem.reduced_starts.begin(), problem.reduced_starts.end(),
                 SM_INDEXPTRS_S(jacobian));
       std::copy(problem.reduced_rows.begin(), problem.reduced_rows.end(), SM_INDEXVALS_S(jacobian));
@@ -149,7 +160,7 @@ std::string unsupported_balances(Problem& problem, std::vector<double> y) {
     return "";
   problem.y = std::move(y);
   problem.system->jacobian(problem.t0, problem.y.data(), problem.yp.data(), 0.0,
-                           problem.jacobian_values.data());
+                           problem.jacobian_values);
   std::vector<std::string> names;
   for (int row : dependent_rows(reduced_jacobian(problem), 6)) {
     const int unknown = problem.rows[row];
@@ -183,7 +194,6 @@ EquilibriumReport solve(System& system, double t0, std::vector<double>& y) {
   const int n = system.size();
   problem.yp.assign(n, 0.0);
   problem.residual.assign(n, 0.0);
-  problem.jacobian_values.assign(system.nonzeros(), 0.0);
   problem.row_of.assign(n, -1);
   for (int i = 0; i < n; ++i) {
     const bool differential = system.differential()[i] > 0.5;
@@ -256,6 +266,7 @@ EquilibriumReport solve(System& system, double t0, std::vector<double>& y) {
   const std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, int (*)(SUNLinearSolver)> solver(
       sparse ? SUNLinSol_KLU(u, matrix.get(), context) : SUNLinSol_Dense(u, matrix.get(), context),
       SUNLinSolFree);
+  if (sparse) problem.sparse_solver = solver.get();
   const std::unique_ptr<void, void (*)(void*)> kinsol(KINCreate(context),
                                                       [](void* memory) { KINFree(&memory); });
   KINSetErrHandlerFn(kinsol.get(), kinsol_error_handler, &problem);

@@ -130,7 +130,11 @@ TEST_F(Cli, CheckPrintsTheSystemSize) {
   EXPECT_NE(msd.out.find("nets: 2\n"), std::string::npos) << msd.out;
   EXPECT_NE(msd.out.find("unknowns: 5 (3 differential, 2 algebraic)"), std::string::npos)
       << msd.out;
-  EXPECT_NE(msd.out.find("Jacobian nonzeros: 15\n"), std::string::npos) << msd.out;
+  // The entries that can be nonzero: the ground's balance on its force, the spring's
+  // extension and both velocities (4); the body's balance on the extension and both
+  // velocities (3); the ground's equation on its velocity (1); the extension's rate on
+  // itself and both velocities (3); the position's rate on itself and the body's velocity (2).
+  EXPECT_NE(msd.out.find("Jacobian nonzeros: 13\n"), std::string::npos) << msd.out;
   // The chamber's pressure is differential; the supply's pressure and flow are algebraic.
   const CommandResult fill =
       hpsim({"check", kModels + "orifice_fill.yaml", "--set", "supply=50 bar"});

@@ -175,8 +175,8 @@ void expect_assembled_jacobian_exact(const std::string& model_file) {
     yp[i] = 0.7 * system.nominal()[i] * std::cos(2.0 + i);
   }
   const double cj = 123.0;
-  std::vector<double> values(system.nonzeros());
-  system.jacobian(0.1, y.data(), yp.data(), cj, values.data());
+  std::vector<double> values;
+  system.jacobian(0.1, y.data(), yp.data(), cj, values);
   Eigen::MatrixXd exact = Eigen::MatrixXd::Zero(n, n);
   for (int col = 0; col < n; ++col) {
     for (auto k = system.column_starts()[col]; k < system.column_starts()[col + 1]; ++k) {

@@ -16,11 +16,11 @@ inline void exercise_netlist(const std::string& text) {
       load_model_from_string(text, std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/fuzz.yaml");
   System system(model);
   std::vector<double> residual(static_cast<std::size_t>(system.size()));
-  std::vector<double> values(system.nonzeros());
+  std::vector<double> values;
   system.residual(model.settings.t_start, system.start_y().data(), system.start_yp().data(),
                   residual.data());
   system.jacobian(model.settings.t_start, system.start_y().data(), system.start_yp().data(), 1.0,
-                  values.data());
+                  values);
 }
 
 }  // namespace hpsim::fuzz
