@@ -1,6 +1,7 @@
 // The Jacobian's pattern is each component's structure, found from its own residual: it
 // holds every entry that can be nonzero (compared with finite differences at random
 // states, in every mode the components' switches reach) and little that cannot.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +12,10 @@
 #include <vector>
 
 #include "framework/netlist.hpp"
+#include "framework/recorder.hpp"
 #include "framework/system.hpp"
+#include "solvers/simulator.hpp"
+#include "tests/simulation_run.hpp"
 
 namespace hpsim {
 namespace {
@@ -111,6 +115,79 @@ TEST(Sparsity, ThePatternHoldsEveryEntryNonzeroAtRandomStatesInEveryMode) {
     // missed, or the settle's damping diagonals. Few, or the pattern is the dense blocks.
     EXPECT_GE(coverage.seen, 0.9 * static_cast<double>(coverage.pattern))
         << model << ": " << coverage.seen << " of " << coverage.pattern << " entries seen";
+  }
+}
+
+}  // namespace
+}  // namespace hpsim
+
+namespace hpsim {
+
+// A valve that opens at a set time: q = g (p_a - p_b) from t_open on, 0 before. Its
+// entries d(q)/d(p_b) and d(-q)/d(p_a) exist only from then: nothing at the start shows
+// them, so the run must grow the pattern.
+class TimedValve final : public ComponentBase<TimedValve> {
+ public:
+  static constexpr const char* kDescription = "Test-only: a linear valve opening at t_open.";
+  explicit TimedValve(Builder& b) {
+    conductance_ = b.real("conductance", "m^3/s/Pa", std::nullopt, Bounds::positive(), "g");
+    open_at_ = b.real("t_open", "s", std::nullopt, Bounds::positive(), "when it opens");
+    a_ = b.port("a", Domain::kHydraulic, "inlet");
+    b_ = b.port("b", Domain::kHydraulic, "outlet");
+    b.time_events();
+  }
+  template <class S>
+  void residual(Equations<S>& x) const {
+    const S q = x.time() >= open_at_ ? conductance_ * (x.across(a_) - x.across(b_)) : S(0.0);
+    x.add_through(a_, q);
+    x.add_through(b_, -q);
+  }
+  double next_time_event(double t) const override { return t < open_at_ ? open_at_ : kInfinity; }
+
+ private:
+  double conductance_ = 0.0, open_at_ = 0.0;
+  PortId a_, b_;
+};
+
+namespace {
+
+TEST(Sparsity, AnEntryThatAppearsDuringTheRunGrowsThePatternAndTheResultStaysExact) {
+  static const bool registered = [] {
+    testing::register_test_component<TimedValve>("test.timed_valve", "tests/test_sparsity.cpp");
+    return true;
+  }();
+  (void)registered;
+  // Two 1 L volumes (B = 1.5 GPa, compliance C = V/B) at 100 and 10 bar, joined at t = 0.1 s:
+  // p_a - p_b = 90 bar exp(-2 g (t - 0.1) / C). A chain of volumes on each side makes the
+  // system large enough for KLU.
+  std::string text =
+      "components:\n  valve: {type: test.timed_valve, conductance: 1e-12 m^3/s/Pa, "
+      "t_open: 0.1 s}\n";
+  std::string connections = "connections:\n";
+  for (int side = 0; side < 2; ++side) {
+    const std::string name = side == 0 ? "high" : "low";
+    for (int k = 0; k < 8; ++k) {
+      text += fmt::format("  {}{}: {{type: hydraulic.volume, volume: 0.125 L, p0: {} bar}}\n", name,
+                          k, side == 0 ? 100 : 10);
+    }
+    connections += fmt::format("  - [valve.{}", side == 0 ? "a" : "b");
+    for (int k = 0; k < 8; ++k) connections += fmt::format(", {}{}.a", name, k);
+    connections += "]\n";
+  }
+  text += connections +
+          "outputs: {pa: valve.a, pb: valve.b}\n"
+          "simulation: {t_end: 3 s, output_interval: 10 ms, rtol: 1e-9, atol: 1e-9, "
+          "linear_solver: klu}\n";
+  const Model model = load_model_from_string(text, "timed_valve.yaml");
+  System system(model);
+  MemoryRecorder recorder;
+  simulate(system, model.settings, recorder);
+  EXPECT_GT(system.pattern_version(), 0) << "the valve's entries were there from the start";
+  const double compliance = 1e-3 / 1.5e9, g = 1e-12;
+  for (std::size_t i = 0; i < recorder.times.size(); ++i) {
+    const double t = recorder.times[i];
+    const double expected = t < 0.1 ? 90e5 : 90e5 * std::exp(-2.0 * g * (t - 0.1) / compliance);
+    EXPECT_NEAR(recorder.rows[i][0] - recorder.rows[i][1], expected, 1e-6 * 90e5) << t;
   }
 }
 
