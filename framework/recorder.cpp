@@ -1,5 +1,6 @@
 #include "framework/recorder.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 namespace hpsim {
@@ -40,12 +41,14 @@ CsvRecorder::CsvRecorder(const std::string& path, const std::vector<Output>& out
   csv_.write(header);
 }
 
+// Each value in the shortest form that reads back to the same double: exact, and the
+// fastest way to print one (a fixed precision costs several times as much).
 void CsvRecorder::record(double t, std::span<const double> values) {
-  fmt::memory_buffer line;
-  fmt::format_to(std::back_inserter(line), "{:.12g}", t);
-  for (double value : values) fmt::format_to(std::back_inserter(line), ",{:.12g}", value);
-  line.push_back('\n');
-  csv_.write(std::string_view(line.data(), line.size()));
+  line_.clear();
+  fmt::format_to(std::back_inserter(line_), FMT_COMPILE("{}"), t);
+  for (double value : values) fmt::format_to(std::back_inserter(line_), FMT_COMPILE(",{}"), value);
+  line_.push_back('\n');
+  csv_.write(std::string_view(line_.data(), line_.size()));
   ++rows_;
 }
 

@@ -8,6 +8,8 @@
 // beside /dev/null would be a file in /dev.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +39,7 @@ class CsvRecorder final : public OutputSink {
   static std::string units_path(const std::string& csv_path);
 
  private:
+  fmt::memory_buffer line_;  // one row, reused
   OutputFile csv_;
   std::unique_ptr<OutputFile> units_;
   std::size_t rows_ = 0;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <random>
 
 #include "framework/interruption.hpp"
@@ -37,6 +38,9 @@ System::System(const Model& model) : model_(model) {
       observed.push_back(nets_[unknown].driver);
   }
   output_signal_drivers_ = signal_drivers_upstream_of(observed);
+  std::vector<int> everyone(slots_.size());
+  std::iota(everyone.begin(), everyone.end(), 0);
+  all_signal_drivers_ = signal_drivers_upstream_of(everyone);
   refreshed_y_.resize(start_y_.size());
 }
 

@@ -89,6 +89,8 @@ class System {
   const std::vector<std::int64_t>& row_indices() const { return row_indices_; }
   std::size_t nonzeros() const { return row_indices_.size(); }
   const std::optional<NonFiniteResidual>& first_non_finite() const { return first_non_finite_; }
+  // Forgets it: a failed attempt the solver recovered from by restarting.
+  void clear_non_finite() { first_non_finite_.reset(); }
 
   // Discrete state and events.
   std::vector<double>& modes() { return modes_; }
@@ -139,6 +141,12 @@ class System {
   int sample_rank(int component) const { return sample_rank_[component]; }
   // Runs on_sample() of `components`, in the given order, with their observed inputs.
   void run_samples(const std::vector<int>& components, double t, const double* y, const double* yp);
+  // `y` with every signal net re-evaluated from its driver at (t, y, y'), in signal-flow
+  // order: what the signals are right after a change of held values, before the solver
+  // has taken a step. The pointer stays valid until the next call of a refreshing method.
+  const double* with_signals_refreshed(double t, const double* y, const double* yp) {
+    return refresh_signals(all_signal_drivers_, t, y, yp);
+  }
   double next_time_event(double t) const;
 
   // Settling (a pseudo-transient towards rest): while on, every component sees the time
@@ -263,7 +271,7 @@ class System {
   std::vector<RangeCheck> range_checks_;
   std::vector<int> observed_range_components_;  // components with observable ranges
   std::vector<UnconnectedPort> unconnected_;
-  std::vector<int> zero_crossing_signal_drivers_, output_signal_drivers_;
+  std::vector<int> zero_crossing_signal_drivers_, output_signal_drivers_, all_signal_drivers_;
   std::vector<double> refreshed_y_;
 
   // Scratch for local evaluation, sized for the largest component.

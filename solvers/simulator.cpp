@@ -228,7 +228,7 @@ class Integrator {
 
     double t = t0;
     start(t0);
-    discrete_change(t, t0 + interval, [&] { return fire_samples(t); });
+    discrete_change(t, t0 + interval, Stop::kStopTime, [&] { return fire_samples(t); });
     make_modes_consistent(t, t0 + interval);  // modes set from the start state agree with it
     check_ranges(t);
     record(sink, t, y_, yp_);
@@ -239,8 +239,10 @@ class Integrator {
 
     // The next stop is fixed until it is reached or a discrete change moves it: asked
     // again a hair before a time event, a component may already name the one after it.
+    double time_event = kInfinity;  // the next time a component's equations jump
     auto next_stop = [&] {
-      double stop = std::min(t_end, system_.next_time_event(t));
+      time_event = system_.next_time_event(t);
+      double stop = std::min(t_end, time_event);
       for (std::size_t g = 0; g < next_sample_.size(); ++g) stop = std::min(stop, sample_time(g));
       check(IDASetStopTime(ida_, stop), "IDASetStopTime");
       return stop;
@@ -254,7 +256,13 @@ class Integrator {
       // physical ranges; outputs are interpolated within the step.
       const int flag =
           IDASolve(ida_, std::min(output_time(), t_stop), &t_reached, y_, yp_, IDA_ONE_STEP);
+      if (flag < 0 && !warm_y_.empty()) {
+        fall_back_to_a_full_restart(t + interval);
+        warm_y_.clear();
+        continue;
+      }
       if (flag < 0) fail(flag, "integration");
+      warm_y_.clear();
       // IDA counts max_steps within one call; taking one step per call, the count is ours.
       if (++steps_since_output_ > settings_.max_steps) {
         data_.last_ida_message =
@@ -275,7 +283,7 @@ class Integrator {
         std::vector<int> found(system_.num_zero_crossings());
         check(IDAGetRootInfo(ida_, found.data()), "IDAGetRootInfo");
         count_event_at(t, found);
-        discrete_change(t, t + interval, [&] {
+        discrete_change(t, t + interval, Stop::kRoot, [&] {
           system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
                                         found.data());
           ++statistics_.zero_crossing_events;
@@ -284,7 +292,9 @@ class Integrator {
         t_stop = next_stop();
       } else if (same_time(t, t_stop)) {
         // A sample hit at t_end runs too, so the last output row shows what it held.
-        discrete_change(t, t + interval, [&] { return fire_samples(t) || !same_time(t, t_end); });
+        time_event_due_ = same_time(time_event, t);
+        discrete_change(t, t + interval, Stop::kStopTime,
+                        [&] { return fire_samples(t) || time_event_due_; });
         if (!same_time(t, t_end)) t_stop = next_stop();
       }
       // Outputs at an event instant show the values after it (right-continuous).
@@ -426,19 +436,54 @@ class Integrator {
   }
 
   // Applies a discrete change at t (`change` fires events or runs samples and says whether
-  // anything changed), restarts the solver, and then switches every mode that the new
-  // state contradicts: a zero-crossing function left positive (see
-  // Component::zero_crossings) fires at once, and the solver restarts again, until none
-  // is. IDA compares signs only from the restart on, so without this a tyre whose road
-  // stepped away from it at a sample hit would never lift off.
+  // it ran anything), then switches every mode that the new state contradicts: a
+  // zero-crossing function left positive (see Component::zero_crossings) fires at once,
+  // until none is. IDA compares signs only from a restart on, so without this a tyre whose
+  // road stepped away from it at a sample hit would never lift off.
+  //
+  // At a stop (a sample hit or a time event) IDA has stepped exactly to t: the states are
+  // continuous there, and what changed (held values, modes) only changes the equations
+  // from t on. With warm restarts the solver then goes on from its own history, its step
+  // and order, instead of re-initializing (order 1, a tiny first step, a consistent-state
+  // solve with a new Jacobian); a sample hit that changed no mode is no change at all. The
+  // first step after it is checked: if it fails, the run falls back to a full restart from
+  // the state at t. At a root IDA has stepped beyond t, so a root always restarts.
+  enum class Stop { kRoot, kStopTime };
   template <class Change>
-  void discrete_change(double t, double t_next, Change&& change) {
+  void discrete_change(double t, double t_next, Stop stop, Change&& change) {
+    const std::vector<double> modes_before = system_.modes();
     if (!change()) return;
-    restart(t, t_next);
-    make_modes_consistent(t, t_next);
+    const bool warm = settings_.warm_restarts && stop == Stop::kStopTime;
+    if (!warm) {
+      restart(t, t_next);
+    } else if (system_.modes() != modes_before || time_event_due_) {
+      begin_warm_continuation(t);
+    } else {
+      return;  // every sampled component held what it held: nothing the DAE sees changed
+    }
+    make_modes_consistent(t, t_next, warm);
   }
 
-  void make_modes_consistent(double t, double t_next) {
+  // Keeps the state at t, for a full restart there if the first step after fails.
+  void begin_warm_continuation(double t) {
+    warm_from_ = t;
+    warm_y_.assign(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + system_.size());
+    warm_yp_.assign(N_VGetArrayPointer(yp_), N_VGetArrayPointer(yp_) + system_.size());
+    ++statistics_.warm_restarts;
+  }
+
+  // The first step after a warm continuation failed: the same change, restarted fully.
+  void fall_back_to_a_full_restart(double t_next) {
+    std::copy(warm_y_.begin(), warm_y_.end(), N_VGetArrayPointer(y_));
+    std::copy(warm_yp_.begin(), warm_yp_.end(), N_VGetArrayPointer(yp_));
+    data_.exception = nullptr;
+    system_.clear_non_finite();
+    restart(warm_from_, t_next);
+    make_modes_consistent(warm_from_, t_next, false);
+    ++statistics_.warm_fallbacks;
+  }
+
+  void make_modes_consistent(double t, double t_next, bool warm = false) {
     const int n = system_.num_zero_crossings();
     if (n == 0) return;
     std::vector<double> g(n);
@@ -455,7 +500,7 @@ class Integrator {
       system_.handle_zero_crossings(t, N_VGetArrayPointer(y_), N_VGetArrayPointer(yp_),
                                     crossed.data());
       statistics_.zero_crossing_events += std::count(crossed.begin(), crossed.end(), 1);
-      restart(t, t_next);
+      if (!warm) restart(t, t_next);
       check_limits(data_, t);
     }
   }
@@ -487,9 +532,16 @@ class Integrator {
       const int rank = system_.sample_rank(*first);
       const auto last =
           std::find_if(first, due.end(), [&](int c) { return system_.sample_rank(c) != rank; });
-      if (first != due.begin()) restart(t, t + settings_.output_interval);
-      system_.run_samples(std::vector<int>(first, last), t, N_VGetArrayPointer(y_),
-                          N_VGetArrayPointer(yp_));
+      const double* state = N_VGetArrayPointer(y_);
+      if (first != due.begin()) {
+        // What the ranks before output reaches this one through the signal blocks.
+        if (settings_.warm_restarts) {
+          state = system_.with_signals_refreshed(t, state, N_VGetArrayPointer(yp_));
+        } else {
+          restart(t, t + settings_.output_interval);
+        }
+      }
+      system_.run_samples(std::vector<int>(first, last), t, state, N_VGetArrayPointer(yp_));
       first = last;
     }
     return true;
@@ -810,6 +862,9 @@ class Integrator {
   std::vector<long long> next_sample_;
   long long steps_since_output_ = 0;
   int events_at_instant_ = 0;
+  bool time_event_due_ = false;  // a component's equations jump at the current stop
+  double warm_from_ = 0.0;       // where the last warm continuation began ...
+  std::vector<double> warm_y_, warm_yp_;  // ... and the state there; empty after its first step
   double last_event_time_ = -kInfinity;
   std::vector<double> range_values_;
   std::vector<double> distances_, previous_distances_;  // distance_outside() per check
