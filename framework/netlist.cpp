@@ -149,6 +149,25 @@ struct ValueSource {
   SourceLocation where;
   YAML::Node node;             // the netlist node; unused for --set values
   bool from_override = false;  // given by --set: `node` is meaningless
+
+  ValueSource() = default;
+  ValueSource(std::string value_text, SourceLocation location, YAML::Node value_node = {},
+              bool overridden = false)
+      : text(std::move(value_text)),
+        where(std::move(location)),
+        node(std::move(value_node)),
+        from_override(overridden) {}
+  ValueSource(const ValueSource&) = default;
+  // Assigning a YAML::Node writes through it into the document it belongs to (yaml-cpp's
+  // nodes are references), and a parsed file serves every instance of a subsystem: so
+  // assignment rebinds the handle instead.
+  ValueSource& operator=(const ValueSource& other) {
+    text = other.text;
+    where = other.where;
+    node.reset(other.node);
+    from_override = other.from_override;
+    return *this;
+  }
 };
 
 // The `$name` references in an expression's text.
@@ -176,6 +195,20 @@ struct Scope {
 };
 
 // Shared by the loaders of a model and of all its subsystem files.
+// A YAML file as the loader keeps it: its document, and its lines, to see whether a scalar
+// was quoted.
+struct ParsedFile {
+  YAML::Node root;
+  std::shared_ptr<const std::vector<std::string>> lines;
+};
+
+std::shared_ptr<const std::vector<std::string>> lines_of(const std::string& text) {
+  auto lines = std::make_shared<std::vector<std::string>>();
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines->push_back(line);
+  return lines;
+}
+
 struct LoadContext {
   const LoadOptions& options;
   Model& model;
@@ -186,6 +219,9 @@ struct LoadContext {
   // Nesting level of the innermost subsystem an error came from (0: none yet): how many
   // enclosing subsystems its message can name.
   std::size_t failed_level = 0;
+  // Parameter and subsystem files parsed so far, by resolved path: a truck's eight corners
+  // read their subsystems' files once, not once per instance.
+  std::map<std::string, ParsedFile> parsed_files;
 };
 
 // A parameter value a subsystem instance gives: a quantity, or a word for a choice
@@ -266,14 +302,14 @@ class ModelParameters {
 
 class Loader {
  public:
-  Loader(std::string file, const std::string& text, LoadContext& context, std::string prefix)
+  Loader(std::string file, std::shared_ptr<const std::vector<std::string>> lines,
+         LoadContext& context, std::string prefix)
       : file_(std::move(file)),
         options_(context.options),
         context_(context),
         prefix_(std::move(prefix)),
+        lines_(std::move(lines)),
         parameters_(*this) {
-    std::istringstream lines(text);
-    for (std::string line; std::getline(lines, line);) lines_.push_back(line);
     scope_.file = file_;
   }
 
@@ -290,6 +326,10 @@ class Loader {
   double value_in_unit(const ValueSource& source, const std::string& context,
                        const std::string& unit);
   SourceLocation where(const YAML::Node& node) const { return location_of(file_, node); }
+  // The file at `path`, read and parsed the first time it is asked for (`context_text`
+  // is added to a parse error's message), then kept for the rest of the load.
+  const ParsedFile& parsed_file(const std::string& path, const std::string& what,
+                                const SourceLocation& named_at, const std::string& context_text);
   // A scalar's text and the location of its first character: inside the quotes of a
   // quoted scalar, so that columns of errors within the text land on the right
   // character (escape sequences in double quotes can still shift them).
@@ -345,10 +385,10 @@ class Loader {
   void check_row_count(const YAML::Node& node, const SimulationSettings& settings);
 
   std::string file_;
-  std::vector<std::string> lines_;  // the netlist text, to see whether a scalar is quoted
   const LoadOptions& options_;
   LoadContext& context_;
   std::string prefix_;  // qualifies this file's names: "" or "front_left.damper."
+  std::shared_ptr<const std::vector<std::string>> lines_;  // to see whether a scalar is quoted
   ModelParameters parameters_;
   Scope scope_;
   // Components of this file with observed inputs, and their netlist entries.
@@ -467,9 +507,10 @@ ValueSource Loader::value_source(const YAML::Node& node) const {
   ValueSource source{node.IsScalar() ? node.Scalar() : "", where(node), node};
   const int line = source.where.line - 1;
   const int column = source.where.column - 1;
-  if (line >= 0 && line < static_cast<int>(lines_.size()) &&
-      column < static_cast<int>(lines_[line].size())) {
-    const char first = lines_[line][column];
+  const std::vector<std::string>& lines = *lines_;
+  if (line >= 0 && line < static_cast<int>(lines.size()) &&
+      column < static_cast<int>(lines[line].size())) {
+    const char first = lines[line][column];
     if (first == '"' || first == '\'') source.where.column += 1;
   }
   return source;
@@ -610,10 +651,11 @@ class NetlistParameterReader final : public ParameterReader {
     YAML::Node list = source.node;
     if (source.from_override) {
       // A --set list is written as in the netlist: "[0, 1 s, 2 s]".
+      // reset(), not =: an assignment would write into the node `list` refers to.
       try {
-        list = YAML::Load(source.text);
+        list.reset(YAML::Load(source.text));
       } catch (const YAML::Exception&) {
-        list = YAML::Node();
+        list.reset();
       }
     }
     if (!list.IsSequence()) {
@@ -806,8 +848,10 @@ void Loader::include_parameters(const YAML::Node& node) {
   for (const YAML::Node& entry : entries) {
     if (!entry.IsScalar()) fail(entry, "'include_parameters:' entries must be file names");
     const std::filesystem::path path = std::filesystem::path(file_).parent_path() / entry.Scalar();
+    // A copy: the loader's reading of a node may mark it (yaml-cpp's lookups), and the
+    // same file's node serves every instance.
     const YAML::Node included =
-        parse_yaml(read_yaml_text(path.string(), "parameter", where(entry)), path.string());
+        parsed_file(path.string(), "parameter", where(entry), std::string()).root;
     if (!included.IsMap()) {
       throw ModelError(SourceLocation{path.string(), 1, 1},
                        "a parameter file must be a map of name: value");
@@ -1026,10 +1070,10 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
                                 "limit of {}: {}",
                                 name, level, kMaxSubsystemNesting, chain_text(links)));
   }
-  const std::string text = read_yaml_text(child_file, "subsystem", where(file_node));
-  const YAML::Node root = parse_yaml(text, child_file,
-                                     fmt::format("\n  in subsystem '{}{}' instantiated at {}",
-                                                 prefix_, name, where(key).to_string()));
+  const ParsedFile& parsed = parsed_file(child_file, "subsystem", where(file_node),
+                                         fmt::format("\n  in subsystem '{}{}' instantiated at {}",
+                                                     prefix_, name, where(key).to_string()));
+  const YAML::Node root = parsed.root;
   // The instance's parameters are evaluated here, in the instantiating file.
   std::vector<InstanceValue> values;
   auto instance_value = [&](const std::string& parameter, const ValueSource& source) {
@@ -1057,7 +1101,7 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
   }
   context_.file_stack.push_back(child_file);
   context_.canonical_stack.push_back(identity);
-  Loader child(child_file, text, context_, qualified + ".");
+  Loader child(child_file, parsed.lines, context_, qualified + ".");
   try {
     child.load_subsystem(root, values, where(key));
   } catch (const ModelError& error) {
@@ -1615,14 +1659,26 @@ void Loader::check_row_count(const YAML::Node& node, const SimulationSettings& s
                             settings.max_rows, parameters_.override_note(given)));
 }
 
+const ParsedFile& Loader::parsed_file(const std::string& path, const std::string& what,
+                                      const SourceLocation& named_at,
+                                      const std::string& context_text) {
+  const std::string key = file_identity(path);
+  if (auto found = context_.parsed_files.find(key); found != context_.parsed_files.end()) {
+    return found->second;
+  }
+  const std::string text = read_yaml_text(path, what, named_at);
+  ParsedFile parsed{parse_yaml(text, path, context_text), lines_of(text)};
+  return context_.parsed_files.emplace(key, std::move(parsed)).first->second;
+}
+
 }  // namespace
 
 Model load_model_from_string(const std::string& text, const std::string& path,
                              const LoadOptions& options) {
   const YAML::Node root = parse_yaml(text, path);
   Model model;
-  LoadContext context{options, model, {}, {}, {path}, {file_identity(path)}, 0};
-  Loader loader(path, text, context, "");
+  LoadContext context{options, model, {}, {}, {path}, {file_identity(path)}, 0, {}};
+  Loader loader(path, lines_of(text), context, "");
   try {
     loader.load(root);
   } catch (const YAML::Exception& error) {

@@ -862,8 +862,8 @@ class Integrator {
   std::vector<long long> next_sample_;
   long long steps_since_output_ = 0;
   int events_at_instant_ = 0;
-  bool time_event_due_ = false;  // a component's equations jump at the current stop
-  double warm_from_ = 0.0;       // where the last warm continuation began ...
+  bool time_event_due_ = false;           // a component's equations jump at the current stop
+  double warm_from_ = 0.0;                // where the last warm continuation began ...
   std::vector<double> warm_y_, warm_yp_;  // ... and the state there; empty after its first step
   double last_event_time_ = -kInfinity;
   std::vector<double> range_values_;
