@@ -282,9 +282,15 @@ class Integrator {
 
     // The next stop is fixed until it is reached or a discrete change moves it: asked
     // again a hair before a time event, a component may already name the one after it.
+    // A time event at the current time (a component's arithmetic may put the event it was
+    // stopped at an ulp after it) has been handled by the restart there: the one after it
+    // is next. Stopping at it again would ask IDA to step by nothing.
     double time_event = kInfinity;  // the next time a component's equations jump
     auto next_stop = [&] {
       time_event = system_.next_time_event(t);
+      while (same_time(time_event, t)) {
+        time_event = system_.next_time_event(time_event + time_tolerance(t));
+      }
       double stop = std::min(t_end, time_event);
       for (std::size_t g = 0; g < next_sample_.size(); ++g) stop = std::min(stop, sample_time(g));
       check(IDASetStopTime(ida_, stop), "IDASetStopTime");
@@ -434,9 +440,12 @@ class Integrator {
     y_ = yp_ = output_y_ = output_yp_ = weights_ = nullptr;
   }
 
+  // Times within the clock's tolerance; an infinite time (no event yet, none to come) is
+  // the same as itself only.
   static bool same_time(double a, double b) {
-    return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
+    return std::isfinite(b) ? std::fabs(a - b) <= time_tolerance(b) : a == b;
   }
+  static double time_tolerance(double t) { return 1e-12 * std::max(1.0, std::fabs(t)); }
 
   double sample_time(std::size_t group) const {
     const auto& sampled = system_.sample_groups()[group];

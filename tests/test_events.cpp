@@ -133,6 +133,63 @@ TEST(TimeEvents, StepInputRestartsTheSolverAtTheStep) {
   }
 }
 
+// A staircase y = floor(t / 0.1 s) whose time events come as floating-point arithmetic can
+// give them: asked at the event it has just stopped at, it names that instant an ulp
+// later (as the smoothed road steps once did).
+class LateStaircase final : public ComponentBase<LateStaircase> {
+ public:
+  static constexpr const char* kDescription = "Test: a staircase whose events come an ulp late.";
+  static constexpr double kTread = 0.1;
+  explicit LateStaircase(Builder& b) {
+    output_ = b.signal_output("y", "step count");
+    b.time_events();
+  }
+  template <class S>
+  void residual(Equations<S>& x) const {
+    x.set_output(output_, S(std::floor(x.time() / kTread)));
+  }
+  double next_time_event(double t) const override {
+    const double step = std::round(t / kTread) * kTread;
+    if (t > 0.0 && step == t) return std::nextafter(t, kInfinity);
+    return std::ceil(t / kTread) * kTread;
+  }
+
+ private:
+  PortId output_;
+};
+
+TEST(TimeEvents, AnEventAtTheInstantJustHandledIsNotStoppedAtAgain) {
+  static const bool registered = [] {
+    testing::register_test_component<LateStaircase>("test.late_staircase", "tests/test_events.cpp");
+    return true;
+  }();
+  (void)registered;
+  const EventRun run = simulate_text(R"(
+components:
+  stairs: {type: test.late_staircase}
+  sum: {type: signal.integrator}
+connections:
+  - [stairs.y, sum.u]
+outputs: {sum: sum.y}
+simulation: {t_end: 1.05 s, output_interval: 50 ms, rtol: 1e-8, atol: 1e-10}
+)");
+  // The integral of floor(t / 0.1) is 0.1 (j (j - 1) / 2) + j (t - 0.1 j), j = floor(t / 0.1).
+  for (std::size_t i = 0; i < run.recorder.times.size(); ++i) {
+    const double t = run.recorder.times[i], j = std::floor(t / 0.1 + 1e-9);
+    EXPECT_NEAR(run.recorder.rows[i][0], 0.1 * j * (j - 1) / 2 + j * (t - 0.1 * j), 1e-6)
+        << "t = " << t;
+  }
+  EXPECT_GE(run.statistics.restarts, 10);
+}
+
+// More than 100 switches in one run, each at its own instant: not chattering.
+TEST(ZeroCrossings, ManySwitchesAtDistinctInstantsAreNotChattering) {
+  std::string relay_loop = kRelayLoop;
+  relay_loop.replace(relay_loop.find("t_end: 6.5 s"), 12, "t_end: 150.5 s");
+  const EventRun run = simulate_text(relay_loop);
+  EXPECT_EQ(run.statistics.zero_crossing_events, 150);
+}
+
 // A relay whose mode change cannot stop its own zero crossing: reported, not a hang.
 constexpr const char* kChatteringRelay = R"(
 components:
