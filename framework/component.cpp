@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "framework/registry.hpp"
 
@@ -51,6 +52,17 @@ double placeholder_inside(const Bounds& bounds) {
 std::string unit_suffix(const std::string& unit) {
   return (unit.empty() || unit == "1") ? "" : " " + unit;
 }
+
+PortSpec port_spec(const std::string& name, Domain domain, PortDirection direction,
+                   const std::string& description) {
+  PortSpec spec;
+  spec.name = name;
+  spec.domain = domain;
+  spec.direction = direction;
+  spec.description = description;
+  return spec;
+}
+
 }  // namespace
 
 int Declaration::find_port(std::string_view name) const { return find_by_name(ports, name); }
@@ -248,23 +260,23 @@ void Builder::check_name_free(const std::string& name) {
 PortId Builder::port(const std::string& name, Domain domain, const std::string& description) {
   if (domain == Domain::kSignal) throw std::logic_error("use signal_input/signal_output");
   check_name_free(name);
-  declaration_.ports.push_back(
-      PortSpec{name, domain, PortDirection::kAcausal, description, false, false, false, {}, 0.0});
+  declaration_.ports.push_back(port_spec(name, domain, PortDirection::kAcausal, description));
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
 }
 
 PortId Builder::signal_input(const std::string& name, const std::string& description,
                              bool optional) {
   check_name_free(name);
-  declaration_.ports.push_back(PortSpec{
-      name, Domain::kSignal, PortDirection::kInput, description, false, false, optional, {}, 0.0});
+  PortSpec spec = port_spec(name, Domain::kSignal, PortDirection::kInput, description);
+  spec.optional = optional;
+  declaration_.ports.push_back(std::move(spec));
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
 }
 
 PortId Builder::signal_output(const std::string& name, const std::string& description) {
   check_name_free(name);
-  declaration_.ports.push_back(PortSpec{
-      name, Domain::kSignal, PortDirection::kOutput, description, false, false, false, {}, 0.0});
+  declaration_.ports.push_back(
+      port_spec(name, Domain::kSignal, PortDirection::kOutput, description));
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
 }
 

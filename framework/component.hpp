@@ -122,6 +122,10 @@ struct PortSpec {
   bool optional = false;         // may stay unconnected without a warning
   std::optional<double> start;   // start value (or guess) of the net's across variable
   double nominal = 0.0;          // typical magnitude; 0: the domain's
+  bool unread = false;           // a signal input these parameters do not read
+  // A signal output with no finite value under these parameters: why (see
+  // Builder::unavailable_output); empty: available.
+  std::string unavailable;
 };
 
 struct VariableSpec {
@@ -241,6 +245,15 @@ class Builder {
   // An acausal port that is often left unconnected on purpose (an attachment axis that
   // nothing holds): no "unconnected port" warning for it.
   void optional_port(PortId port) { declaration_.ports.at(port.index).optional = true; }
+  // A signal output that has no finite value under these parameters (the rate of a signal
+  // that steps): a net that carries it to an input that reads it is a load-time error
+  // giving `reason`, which names the parameters to change. Recording it is allowed.
+  void unavailable_output(PortId port, const std::string& reason) {
+    declaration_.ports.at(port.index).unavailable = reason;
+  }
+  // A signal input (optional) that these parameters do not read: it may be connected to
+  // anything, an unavailable output too.
+  void unread_input(PortId port) { declaration_.ports.at(port.index).unread = true; }
 
   VarId differential(const std::string& name, const std::string& unit, double start, double nominal,
                      const std::string& description);

@@ -367,6 +367,7 @@ class Loader {
   std::string unknown_parameters_note(const YAML::Node& entry, const ComponentType& type);
   void load_connections(const YAML::Node& node, Model& model);
   void check_signal_inputs(const Model& model);
+  void check_unavailable_driver(const Model& model, const Net& net);
   // Resolves what each sampled component of this file observes (Builder::observed_input).
   void resolve_observed_inputs(Model& model);
   void load_outputs(const YAML::Node& node, Model& model);
@@ -1342,6 +1343,7 @@ void Loader::check_signal_inputs(const Model& model) {
   std::set<std::pair<int, int>> connected;
   for (const Net& net : model.nets) {
     for (const PortRef& ref : net.ports) connected.emplace(ref.component, ref.port);
+    check_unavailable_driver(model, net);
   }
   for (std::size_t c = 0; c < model.components.size(); ++c) {
     const auto& ports = model.components[c].component->declaration().ports;
@@ -1354,6 +1356,27 @@ void Loader::check_signal_inputs(const Model& model) {
                                      model.components[c].name, ports[p].name));
       }
     }
+  }
+}
+
+// A signal output without a finite value under its component's parameters (the rate of a
+// road that steps) may feed only inputs that do not read it.
+void Loader::check_unavailable_driver(const Model& model, const Net& net) {
+  const auto spec = [&](const PortRef& ref) -> const PortSpec& {
+    return model.components[ref.component].component->declaration().ports[ref.port];
+  };
+  const auto driver = std::find_if(net.ports.begin(), net.ports.end(), [&](const PortRef& ref) {
+    return spec(ref).direction == PortDirection::kOutput;
+  });
+  if (driver == net.ports.end() || spec(*driver).unavailable.empty()) return;
+  for (const PortRef& ref : net.ports) {
+    if (spec(ref).direction != PortDirection::kInput || spec(ref).unread) continue;
+    const ComponentInstance& source = model.components[driver->component];
+    throw ModelError(net.location,
+                     fmt::format("'{}' feeds '{}', but component '{}' ({}) has no value for "
+                                 "output '{}': {}",
+                                 model.port_name(*driver), model.port_name(ref), source.name,
+                                 source.type->name, spec(*driver).name, spec(*driver).unavailable));
   }
 }
 
