@@ -1,5 +1,6 @@
 // The quarter car: closed-form frequency response, static equilibrium, the paper's
 // Table 1 trend.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <complex>
@@ -19,43 +20,83 @@ namespace {
 const std::string kModels = std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/";
 constexpr double kMs = 2100, kMus = 600, kCus = 6000, kKs = 102600, kKus = 180000, kCs = 8000;
 
-// |A_s / Z_r| of the linear quarter car; the tyre damping acts on the hub velocity.
-double sprung_acceleration_gain(double frequency) {
+// The linear quarter car's response to a road Z_r at s = i 2 pi f (Eqs. 18-19):
+//   (m_s s^2 + c_s s + k_s) Z_s = (c_s s + k_s) Z_us
+//   (m_us s^2 + (c_s + c_us) s + k_s + k_us) Z_us = (c_s s + k_s) Z_s + R Z_r
+// R = k_us + c_us s when the tyre damps z_us' - z_r' (relative), k_us when it damps z_us'
+// (hub); the tyre load is R Z_r - (k_us + c_us s) Z_us under both laws.
+struct QuarterCarResponse {
+  std::complex<double> sprung_acceleration, tyre_load;  // per unit Z_r
+};
+
+QuarterCarResponse closed_form_response(double frequency, bool relative) {
   const std::complex<double> s(0.0, 2.0 * std::numbers::pi * frequency);
   const std::complex<double> suspension = kCs * s + kKs;
   const std::complex<double> body = kMs * s * s + suspension;
   const std::complex<double> wheel = kMus * s * s + (kCs + kCus) * s + kKs + kKus;
-  const std::complex<double> zs_over_zr = kKus / (wheel * body / suspension - suspension);
-  return std::abs(s * s * zs_over_zr);
+  const std::complex<double> road = relative ? kKus + kCus * s : std::complex<double>(kKus);
+  const std::complex<double> zus = road / (wheel - suspension * suspension / body);
+  return {s * s * zus * suspension / body, road - (kKus + kCus * s) * zus};
 }
 
-TEST(QuarterCar, LinearModelMatchesTheClosedFormFrequencyResponse) {
-  for (double frequency : {0.8, 1.2, 3.0, 9.0}) {
-    LoadOptions options;
-    options.overrides = {{"road.kind", "sine"},
-                         {"road.amplitude", "10 mm"},
-                         {"road.frequency", std::to_string(frequency)}};
-    options.t_end = 24.0;
-    const testing::SimulationRun run =
-        testing::simulate_file("models/quarter_car/linear.yaml", options);
-    const MemoryRecorder& recorder = run.recorder;
-    // Amplitude by projection on sin and cos over the last whole periods (t >= 12 s:
-    // the transient has decayed by e^-20).
-    const int acc = run.output("sprung_acc");
-    const double omega = 2.0 * std::numbers::pi * frequency;
-    const double periods = std::floor((24.0 - 12.0) * frequency);
-    const double start = 24.0 - periods / frequency;
-    double sine = 0.0, cosine = 0.0;
-    int count = 0;
-    for (std::size_t i = 0; i + 1 < recorder.times.size(); ++i) {
-      if (recorder.times[i] < start - 1e-9) continue;
-      sine += recorder.rows[i][acc] * std::sin(omega * recorder.times[i]);
-      cosine += recorder.rows[i][acc] * std::cos(omega * recorder.times[i]);
-      ++count;
+// Amplitude and phase of a recorded output against sin(2 pi f t), by projection on sin and
+// cos over [t_from, t_to], a whole number of periods and of output intervals (the discrete
+// projection of a sinusoid is then exact).
+std::complex<double> phasor(const testing::SimulationRun& run, const std::string& output,
+                            double frequency, double t_from) {
+  const int column = run.output(output);
+  const double omega = 2.0 * std::numbers::pi * frequency;
+  std::complex<double> sum = 0.0;
+  int count = 0;
+  const auto& times = run.recorder.times;
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+    if (times[i] < t_from - 1e-9) continue;
+    sum += run.recorder.rows[i][column] * std::polar(1.0, -omega * times[i]);
+    ++count;
+  }
+  // a sin(w t + p) projects on exp(-i w t) as a e^{i p} / (2 i) per sample.
+  return sum * std::complex<double>(0.0, 2.0) / static_cast<double>(count);
+}
+
+TEST(QuarterCar, LinearModelMatchesTheClosedFormFrequencyResponseUnderBothTyreLaws) {
+  // The slowest mode decays as exp(-0.89 t): from 22 s on the start transient is below
+  // 3e-9 of the road. Tight tolerances leave the integration error below 1e-7.
+  constexpr double kTo = 24.0, kFrom = 22.0, kAmplitude = 0.01;
+  for (const bool relative : {true, false}) {
+    for (double frequency : {1.0, 3.5, 10.0}) {
+      LoadOptions options;
+      options.overrides = {{"road.kind", "sine"},
+                           {"road.amplitude", "10 mm"},
+                           {"road.frequency", fmt::format("{} Hz", frequency)},
+                           {"tyre_damping_on", relative ? "relative" : "hub"}};
+      options.t_end = kTo;
+      Model model = load_model(kModels + "linear.yaml", options);
+      model.settings.rtol = 1e-10;
+      model.settings.atol = 1e-12;
+      const testing::SimulationRun run = testing::simulate_model(std::move(model));
+      const QuarterCarResponse expected = closed_form_response(frequency, relative);
+      const std::string law = relative ? "relative" : "hub";
+      for (const auto& [output, gain] : {std::pair{"sprung_acc", expected.sprung_acceleration},
+                                         std::pair{"tyre_load", expected.tyre_load}}) {
+        const std::complex<double> measured = phasor(run, output, frequency, kFrom) / kAmplitude;
+        EXPECT_NEAR(std::abs(measured) / std::abs(gain), 1.0, 1e-5)
+            << output << ", " << law << ", " << frequency << " Hz";
+        EXPECT_NEAR(std::arg(measured / gain), 0.0, 1e-5)
+            << output << ", " << law << ", " << frequency << " Hz";
+      }
     }
-    const double amplitude = 2.0 / count * std::hypot(sine, cosine);
-    const double expected = 0.01 * sprung_acceleration_gain(frequency);
-    EXPECT_NEAR(amplitude, expected, 0.005 * expected) << frequency << " Hz";
+  }
+}
+
+// The two tyre laws differ by the c_us z_r' the road feeds through the tyre: the hub law's
+// response is |k_us / (k_us + c_us s)| of the relative law's (what vehicle.tyre_vertical's
+// description quotes: 2 %, 19 % and 57 % low at 1, 3.5 and 10 Hz).
+TEST(QuarterCar, HubDampingLosesTheRoadRateTermOfEq19) {
+  for (const auto& [frequency, shortfall] :
+       {std::pair{1.0, 0.02}, std::pair{3.5, 0.19}, std::pair{10.0, 0.57}}) {
+    const double ratio = std::abs(closed_form_response(frequency, false).sprung_acceleration) /
+                         std::abs(closed_form_response(frequency, true).sprung_acceleration);
+    EXPECT_NEAR(1.0 - ratio, shortfall, 0.005) << frequency << " Hz";
   }
 }
 
@@ -64,7 +105,7 @@ TEST(QuarterCar, StartsAtStaticEquilibriumWithDeflectionMgOverK) {
   System system(model);
   std::vector<double> y = system.start_y();
   const EquilibriumReport report = solve_static_equilibrium(system, 0.0, y);
-  EXPECT_EQ(report.unknowns, 3);
+  EXPECT_EQ(report.unknowns, 4);  // spring.s, tyre.d0 and the road's height and rate
   for (int i = 0; i < system.size(); ++i) {
     if (system.variable_name(i) == "spring.s") {
       EXPECT_NEAR(y[i], -kMs * 9.80665 / kKs, 1e-10);

@@ -1,6 +1,7 @@
 // What a run checks while it goes: modes consistent after every restart, physical ranges
 // at every accepted step, exceptions and non-finite values from component code named, and
 // failures that point at their cause.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,23 +109,29 @@ TEST(ModesAfterRestarts, ThePassiveTruckKeepsEveryTyreLoadAtOrAboveZero) {
 }
 
 TEST(ModesAfterRestarts, AStepThatLeavesATyreInTheAirLiftsItOffAtTheStep) {
-  // The road drops 0.3 m at t = 0.5 s under a wheel resting with 5 mm of compression.
-  const Outcome outcome = run_text(R"(
+  // The road drops 0.3 m at t = 0.5 s under a wheel resting with 5 mm of compression: at
+  // once under a tyre that damps its hub velocity, or over 5 ms under one that damps its
+  // deflection rate (the road's rate is then bounded).
+  for (const auto& [rise_time, law] : {std::pair{"0 s", "hub"}, std::pair{"5 ms", "relative"}}) {
+    const Outcome outcome = run_text(fmt::format(R"(
 components:
-  road: {type: vehicle.road, kind: random_steps, min: -0.3 m, max: -0.3 m, period: 1 s,
-         first_step: 0.5 s}
-  tyre: {type: vehicle.tyre_vertical, stiffness: 200 kN/m, damping: 500 N*s/m}
-  wheel: {type: translational.mass, mass: 100 kg, gravity: true}
+  road: {{type: vehicle.road, kind: random_steps, min: -0.3 m, max: -0.3 m, period: 1 s,
+         first_step: 0.5 s, rise_time: {}}}
+  tyre: {{type: vehicle.tyre_vertical, stiffness: 200 kN/m, damping: 500 N*s/m, damping_on: {}}}
+  wheel: {{type: translational.mass, mass: 100 kg, gravity: true}}
 connections:
   - [road.y, tyre.road]
+  - [road.dy, tyre.road_rate]
   - [tyre.hub, wheel.p]
-outputs: {force: tyre.force}
-simulation: {t_end: 0.6 s, output_interval: 1 ms, start: equilibrium}
-)");
-  EXPECT_TRUE(outcome.error.empty()) << outcome.error;
-  EXPECT_TRUE(outcome.statistics.violations.empty()) << outcome.warnings.front();
-  // Lift-off at the step; free fall from 0.5 s needs sqrt(2 * 0.295 / g) = 0.245 s to land.
-  EXPECT_EQ(outcome.statistics.zero_crossing_events, 1);
+outputs: {{force: tyre.force}}
+simulation: {{t_end: 0.6 s, output_interval: 1 ms, start: equilibrium}}
+)",
+                                                 rise_time, law));
+    EXPECT_TRUE(outcome.error.empty()) << outcome.error;
+    EXPECT_TRUE(outcome.statistics.violations.empty()) << outcome.warnings.front();
+    // Lift-off at the step; free fall from 0.5 s needs sqrt(2 * 0.295 / g) = 0.245 s to land.
+    EXPECT_EQ(outcome.statistics.zero_crossing_events, 1) << law;
+  }
 }
 
 const std::string kDrainedVolume =

@@ -14,7 +14,7 @@ namespace {
 // The truck subsystem with every output, for a short run.
 std::string truck_model(const std::string& instance_parameters, const std::string& t_end) {
   std::string outputs = "outputs:\n";
-  for (const char* name : {"body_ay", "roll_acc", "yaw_acc", "yaw_rate", "speed"}) {
+  for (const char* name : {"body_ay", "roll", "roll_acc", "yaw_acc", "yaw_rate", "speed"}) {
     outputs += fmt::format("  {0}: truck.{0}\n", name);
   }
   for (int k = 1; k <= 8; ++k)
@@ -65,20 +65,45 @@ TEST(Truck, AStepSteerToTheLeftYawsToTheLeft) {
   EXPECT_GT(yaw_rate.back(), 0.01);      // z up: a left turn has a positive yaw rate
 }
 
-// The contact switches of a wheel bouncing on a sine road, by fine fixed steps of
-// m x'' = -m g + F, F = k d - c v while d > 0 and k d - c v > 0 (else 0), d = d0 + z_r - x.
-std::vector<double> reference_contact_switches(double t_end) {
+double rms(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v * v;
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
+
+TEST(Truck, CoherentWheelTracksRollItLess) {
+  // On the filtered-noise road a coherent right track is z_own + H (z_left - z_own),
+  // H = b / (s + b): the left-right difference, what rolls the truck, is s / (s + b) of the
+  // independent tracks' at every frequency, most reduced for the long waves.
+  const auto independent = testing::simulate_text(truck_model("", "5 s"));
+  const auto coherent = testing::simulate_text(truck_model(", road_coherence: isotropic", "5 s"));
+  EXPECT_LT(rms(coherent.column("roll")), 0.5 * rms(independent.column("roll")));
+  EXPECT_LT(rms(coherent.column("roll_acc")), rms(independent.column("roll_acc")));
+}
+
+// The contact switches of a wheel bouncing on a sine road z_r = 0.1 m sin(8 pi t), by fine
+// fixed steps of m x'' = -m g + F, F = k d - c v while d > 0 and k d - c v > 0 (else 0),
+// d = d0 + z_r - x, v = x' - z_r' (relative damping) or x' (hub). At rest at t = 0:
+// k d0 = m g + c v(0). Under the relative law the road's rate at t = 0 is 2.5 m/s, and
+// c z_r'(0) exceeds the weight: the wheel starts in the air (d0 < 0) and lands at once.
+std::vector<double> reference_contact_switches(double t_end, bool relative) {
   const double m = 100.0, k = 200e3, c = 500.0, g = 9.80665, dt = 1e-6;
+  const double omega = 8.0 * M_PI;
+  const auto road_rate = [&](double t) {
+    return relative ? 0.1 * omega * std::cos(omega * t) : 0.0;
+  };
+  const double d0 = (m * g - c * road_rate(0.0)) / k;
   double x = 0.0, v = 0.0;
-  bool in_contact = true;
+  bool in_contact = d0 > 0.0;
   std::vector<double> switches;
   for (long i = 0; i * dt <= t_end; ++i) {
     const double t = i * dt;
-    const double d = m * g / k + 0.1 * std::sin(2.0 * M_PI * 4.0 * t) - x;
-    const bool pushing = d > 0.0 && k * d - c * v > 0.0;
+    const double d = d0 + 0.1 * std::sin(omega * t) - x;
+    const double load = k * d - c * (v - road_rate(t));
+    const bool pushing = d > 0.0 && load > 0.0;
     if (pushing != in_contact) switches.push_back(t);
     in_contact = pushing;
-    v += (-g + (pushing ? (k * d - c * v) / m : 0.0)) * dt;
+    v += (-g + (pushing ? load / m : 0.0)) * dt;
     x += v * dt;
   }
   return switches;
@@ -87,29 +112,35 @@ std::vector<double> reference_contact_switches(double t_end) {
 TEST(Tyre, LiftsOffAndTouchesDownWhenAFineStepReferenceDoes) {
   // The road's acceleration amplitude (0.1 m (8 pi/s)^2 = 63 m/s^2) far exceeds g: the
   // wheel is thrown off, flies for most of a second, lands and is thrown off again.
-  const auto run = testing::simulate_text(R"(
+  for (const bool relative : {true, false}) {
+    const auto run = testing::simulate_text(fmt::format(R"(
 components:
-  road: {type: vehicle.road, kind: sine, amplitude: 0.1 m, frequency: 4 Hz}
-  tyre: {type: vehicle.tyre_vertical, stiffness: 200 kN/m, damping: 500 N*s/m}
-  wheel: {type: translational.mass, mass: 100 kg, gravity: true}
+  road: {{type: vehicle.road, kind: sine, amplitude: 0.1 m, frequency: 4 Hz}}
+  tyre: {{type: vehicle.tyre_vertical, stiffness: 200 kN/m, damping: 500 N*s/m, damping_on: {}}}
+  wheel: {{type: translational.mass, mass: 100 kg, gravity: true}}
 connections:
   - [road.y, tyre.road]
+  - [road.dy, tyre.road_rate]
   - [tyre.hub, wheel.p]
-outputs: {force: tyre.force}
-simulation: {t_end: 2 s, output_interval: 1 ms, start: equilibrium}
-)");
-  const auto force = run.column("force");
-  std::vector<double> switches;
-  for (std::size_t i = 1; i < force.size(); ++i) {
-    if ((force[i] > 0.0) != (force[i - 1] > 0.0)) switches.push_back(run.recorder.times[i]);
+outputs: {{force: tyre.force}}
+simulation: {{t_end: 2 s, output_interval: 1 ms, start: equilibrium}}
+)",
+                                                        relative ? "relative" : "hub"));
+    const auto force = run.column("force");
+    std::vector<double> switches;
+    for (std::size_t i = 1; i < force.size(); ++i) {
+      if ((force[i] > 0.0) != (force[i - 1] > 0.0)) switches.push_back(run.recorder.times[i]);
+    }
+    const std::vector<double> expected = reference_contact_switches(2.0, relative);
+    ASSERT_EQ(switches.size(), expected.size()) << relative;  // lift-off, touch-down, ...
+    ASSERT_GE(expected.size(), 3u);
+    // Each switch shows on the first 1 ms output row after it.
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_NEAR(switches[i], expected[i], 1e-3) << relative;
+    }
+    EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // it landed
+    for (double f : force) EXPECT_GE(f, 0.0);  // never pulling on the road
   }
-  const std::vector<double> expected = reference_contact_switches(2.0);
-  ASSERT_EQ(switches.size(), expected.size());  // lift-off, touch-down, lift-off
-  ASSERT_GE(expected.size(), 3u);
-  // Each switch shows on the first 1 ms output row after it.
-  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(switches[i], expected[i], 1e-3);
-  EXPECT_GT(*std::max_element(force.begin(), force.end()), 2 * 100 * 9.80665);  // it landed
-  for (double f : force) EXPECT_GE(f, 0.0);  // never pulling on the road
 }
 
 }  // namespace

@@ -2,34 +2,50 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <vector>
 
 #include "components/common/random.hpp"
+#include "components/vehicle/road_profile.hpp"
 #include "framework/registry.hpp"
 
 namespace hpsim {
 
-// Road height under a wheel, as a signal, of one of these kinds:
+// Road height z under a wheel and its rate z', as the signals y and dy, of one of these kinds
+// (profiles in road_profile.hpp):
 //   random_steps: a new level uniform in [min, max] every period, from a seed (the
 //     paper's quarter-car road); with rise_time > 0 each step is a half-cosine
+//       z = z0 + (z1 - z0) (1 - cos(pi s)) / 2,  z' = (z1 - z0) pi sin(pi s) / (2 rise_time)
 //   iso8608: ISO 8608 class A-H at speed V by harmonic superposition,
 //     z(t) = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),
 //     Gd(n) = Gd(n0) (n/n0)^-2, n0 = 0.1 1/m, Gd(n0) = 16e-6 m^3 (A) x 4 per class
+//   filtered_noise: paper Eq. 60, z' = -2 pi n00 V z + 2 pi n0 sqrt(Gd(n0) V) w
 //   sine: amplitude sin(2 pi f (t - delay) + phase)
+// coherence isotropic makes an iso8608 or filtered_noise track coherent with the partner
+// track of partner_seed (a right wheel's with its left wheel's), track_spacing B away.
 // Random numbers depend only on (seed, index), so a road is the same in every run.
 class Road final : public ComponentBase<Road> {
  public:
   static constexpr const char* kDescription =
-      "Road height signal under a wheel [m].\n"
+      "Road height signal y [m] under a wheel and its rate dy = dy/dt [m/s].\n"
       "  kind random_steps: level uniform in [min, max], new every period (seeded);\n"
-      "    rise_time > 0 makes each step a half-cosine of that duration\n"
+      "    rise_time > 0 makes each step a half-cosine of that duration,\n"
+      "    z = z0 + (z1 - z0)(1 - cos(pi s))/2, s = (t - t_step)/rise_time; with rise_time 0\n"
+      "    the rate is unbounded at the steps: dy may then feed nothing that reads it\n"
       "  kind iso8608: z = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),\n"
       "    Gd(n) = Gd(0.1) (n/0.1)^-2, Gd(0.1) = 16e-6 m^3 for class A, x4 per class B..H\n"
       "  kind filtered_noise (paper Eq. 60): z' = -2 pi n00 V z + 2 pi n0 sqrt(Gd(n0) V) w,\n"
       "    w unit white noise sampled every noise_period, joined by a Catmull-Rom cubic\n"
-      "    (continuous slope: the road is C2); n0 = 0.1 1/m\n"
+      "    (continuous slope: the road is C2); n0 = 0.1 1/m; solved exactly per sample\n"
       "  kind sine: amplitude sin(2 pi frequency (t - delay) + phase)\n"
-      "  delay: a rear axle sees the front's road delayed by its distance / speed";
+      "  delay: a rear axle sees the front's road delayed by its distance / speed\n"
+      "  coherence isotropic (iso8608, filtered_noise; none: independent tracks): the track\n"
+      "    is coherent with the partner track of partner_seed (a right wheel's with its left\n"
+      "    wheel's), track_spacing B away, as on an isotropic surface (Kamash & Robson 1978)\n"
+      "    with Gd ~ n^-2: coherence gamma(n) = 2 pi n B K1(2 pi n B) (K1: modified Bessel\n"
+      "    function of the second kind), 0.5 at n = 0.2/B.\n"
+      "    iso8608: harmonic i = gamma_i x the partner's + sqrt(1 - gamma_i^2) x its own\n"
+      "    filtered_noise: z = z_own + y, y' = -b (y - (z_partner - z_own)), b = V/B: the\n"
+      "    spectrum kept, coherence (real part) 1/(1 + (2 pi n B)^2), which gives the\n"
+      "    left-right difference (the roll input) the isotropic surface's variance";
 
   explicit Road(Builder& b) {
     const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},
@@ -39,44 +55,63 @@ class Road final : public ComponentBase<Road> {
     const auto seed =
         static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
     output_ = b.signal_output("y", "road height [m]");
+    rate_output_ = b.signal_output("dy", "road vertical velocity dy/dt [m/s]");
+    const bool coherent = b.choice("coherence", {"none", "isotropic"}, "none",
+                                   "two-track coherence with the partner track (iso8608, "
+                                   "filtered_noise)") == "isotropic";
+    const auto partner_seed = static_cast<std::uint64_t>(
+        b.integer("partner_seed", 0, Bounds::non_negative(),
+                  "seed of the partner track (a right wheel's left track)"));
+    const double spacing = b.real("track_spacing", "m", 2.0, Bounds::positive(),
+                                  "lateral distance B to the partner track");
     // Every kind's parameters are declared whatever the kind, so a netlist can switch
     // kinds with one `--set road.kind=...` and keep the others' values.
     declare_random_steps(b, seed, kind == "random_steps");
-    declare_iso8608(b, seed, kind == "iso8608", kind == "filtered_noise");
+    const Coherence coherence{coherent, partner_seed, spacing};
+    declare_iso8608(b, seed, kind, coherence);
     const double amplitude = b.real("amplitude", "m", 0.01, Bounds::any(), "sine amplitude");
     const double frequency =
         b.real("frequency", "Hz", 1.0, Bounds::non_negative(), "sine frequency");
     const double phase = b.real("phase", "rad", 0.0, Bounds::any(), "sine phase");
     if (kind == "sine") {
-      kind_ = Kind::kSine;
-      amplitude_ = {amplitude};
-      omega_ = {2.0 * std::numbers::pi * frequency};
-      phase_ = {phase};
+      kind_ = Kind::kHarmonic;
+      harmonics_.add(amplitude, 2.0 * std::numbers::pi * frequency, phase - std::numbers::pi / 2);
     }
   }
 
   template <class S>
   void residual(Equations<S>& x) const {
-    x.set_output(output_, S(kind_ == Kind::kFilteredNoise ? filtered_noise(x.time()) : height(x)));
+    const RoadPoint road = point(x);
+    x.set_output(output_, S(road.height));
+    x.set_output(rate_output_, S(road.rate));
   }
 
   void on_sample(const LocalState& x, Modes& modes) const override {
-    modes.set(previous_, step_height(x.time(), modes[previous_], modes[level_], modes[step_time_]));
+    modes.set(previous_,
+              step_point(x.time(), modes[previous_], modes[level_], modes[step_time_]).height);
     const auto index = static_cast<std::uint64_t>(modes[count_]);
     modes.set(level_, minimum_ + (maximum_ - minimum_) * uniform_from(seed_, index));
     modes.set(step_time_, x.time());
     modes.set(count_, static_cast<double>(index + 1));
   }
 
+  // The end of the rise after the step at or before t, or after the next step. The road's
+  // curvature jumps there; the steps themselves are sample hits. Step k is at
+  // first_step + k period, as the sample hits are, so the end is step_time + rise_time.
   double next_time_event(double t) const override {
-    // A smoothed step ends with a jump of slope; the steps themselves are sample hits.
-    if (rise_time_ <= 0.0 || t < first_step_) return kInfinity;
-    const double phase = std::fmod(t - first_step_, period_);
-    return phase < rise_time_ ? t - phase + rise_time_ : kInfinity;
+    if (rise_time_ <= 0.0) return kInfinity;
+    const double step = std::max(0.0, std::floor((t - first_step_) / period_ + 1e-9));
+    const double end = first_step_ + step * period_ + rise_time_;
+    return end > t ? end : first_step_ + (step + 1.0) * period_ + rise_time_;
   }
 
  private:
-  enum class Kind { kRandomSteps, kIso8608, kFilteredNoise, kSine };
+  enum class Kind { kRandomSteps, kHarmonic, kFilteredNoise, kCoherentNoise };
+  struct Coherence {
+    bool on = false;
+    std::uint64_t partner_seed = 0;
+    double spacing = 0.0;
+  };
 
   void declare_random_steps(Builder& b, std::uint64_t seed, bool chosen) {
     seed_ = seed;
@@ -97,14 +132,21 @@ class Road final : public ComponentBase<Road> {
     }
     kind_ = Kind::kRandomSteps;
     b.sample_period(period_, first_step_);
-    if (rise_time_ > 0.0) b.time_events();
+    if (rise_time_ > 0.0) {
+      b.time_events();
+    } else {
+      b.unavailable_output(rate_output_,
+                           "with rise_time 0 (kind random_steps) the road steps at once and its "
+                           "rate is unbounded: give rise_time > 0");
+    }
     previous_ = b.mode("previous", 0.0, "level before the current step");
     level_ = b.mode("level", 0.0, "level after the current step");
     step_time_ = b.mode("step_time", -kInfinity, "time of the current step");
     count_ = b.mode("count", 0.0, "steps taken");
   }
 
-  void declare_iso8608(Builder& b, std::uint64_t seed, bool chosen, bool filtered_noise) {
+  void declare_iso8608(Builder& b, std::uint64_t seed, const std::string& kind,
+                       const Coherence& coherence) {
     static constexpr std::array<const char*, 8> kClasses = {"A", "B", "C", "D", "E", "F", "G", "H"};
     const std::string road_class =
         b.choice("class", {kClasses.begin(), kClasses.end()}, "C", "ISO 8608 roughness class");
@@ -123,110 +165,72 @@ class Road final : public ComponentBase<Road> {
                                  "filtered noise: cut-off spatial frequency n00");
     const double noise_period = b.real("noise_period", "s", 0.01, Bounds::positive(),
                                        "filtered noise: sample time of the white noise");
-    if (filtered_noise) {
-      // Eq. 60: z' = -2 pi n00 V z + 2 pi n0 sqrt(Gq(n0) V) w(t), w unit white noise held
-      // over each noise period (variance 1/period). Between samples the filter has a
-      // closed form, so the road is a function of time: no state, no solver restarts.
+    if (kind == "filtered_noise") {
+      // Eq. 60 with w held over each noise period as unit normals of variance 1/period.
+      const double pole = 2.0 * std::numbers::pi * cutoff * speed;
+      const double gain = 2.0 * std::numbers::pi * 0.1 * std::sqrt(gd0 * speed / noise_period);
+      noise_ = FilteredNoise(seed, pole, gain, noise_period);
       kind_ = Kind::kFilteredNoise;
-      seed_ = seed;
-      pole_ = 2.0 * std::numbers::pi * cutoff * speed;
-      gain_ = 2.0 * std::numbers::pi * 0.1 * std::sqrt(gd0 * speed) / std::sqrt(noise_period);
-      noise_period_ = noise_period;
+      if (coherence.on) {
+        kind_ = Kind::kCoherentNoise;
+        const FilteredNoise partner(coherence.partner_seed, pole, gain, noise_period);
+        coherent_noise_ =
+            CoherentFilteredNoise(noise_, partner, pole, gain, speed / coherence.spacing);
+      }
       return;
     }
-    if (!chosen) return;
-    kind_ = Kind::kIso8608;
+    if (kind != "iso8608") return;
+    kind_ = Kind::kHarmonic;
     const double dn = (n_max - n_min) / static_cast<double>(harmonics);
     for (long long i = 0; i < harmonics; ++i) {
       const double n = n_min + (static_cast<double>(i) + 0.5) * dn;
-      amplitude_.push_back(std::sqrt(2.0 * gd0 * std::pow(n / 0.1, -2.0) * dn));
-      omega_.push_back(2.0 * std::numbers::pi * n * speed);
-      phase_.push_back(2.0 * std::numbers::pi * uniform_from(seed, static_cast<std::uint64_t>(i)));
+      const double amplitude = std::sqrt(2.0 * gd0 * std::pow(n / 0.1, -2.0) * dn);
+      const double omega = 2.0 * std::numbers::pi * n * speed;
+      const auto index = static_cast<std::uint64_t>(i);
+      const double phase = 2.0 * std::numbers::pi * uniform_from(seed, index);
+      if (!coherence.on) {
+        harmonics_.add(amplitude, omega, phase);
+        continue;
+      }
+      const double partner_phase =
+          2.0 * std::numbers::pi * uniform_from(coherence.partner_seed, index);
+      harmonics_.add_coherent(amplitude, omega, phase, partner_phase,
+                              isotropic_coherence(n, coherence.spacing));
     }
   }
 
   template <class S>
-  double height(const Equations<S>& x) const {
-    if (kind_ == Kind::kRandomSteps) {
-      return step_height(x.time(), x.mode(previous_), x.mode(level_), x.mode(step_time_));
+  RoadPoint point(const Equations<S>& x) const {
+    const double t = x.time() - delay_;
+    switch (kind_) {
+      case Kind::kRandomSteps:
+        return step_point(x.time(), x.mode(previous_), x.mode(level_), x.mode(step_time_));
+      case Kind::kHarmonic:
+        return harmonics_.at(t);
+      case Kind::kFilteredNoise:
+        return noise_.at(t);
+      case Kind::kCoherentNoise:
+        return coherent_noise_.at(t);
     }
-    double sum = 0.0;
-    for (std::size_t i = 0; i < amplitude_.size(); ++i) {
-      sum += amplitude_[i] * (kind_ == Kind::kSine
-                                  ? std::sin(omega_[i] * (x.time() - delay_) + phase_[i])
-                                  : std::cos(omega_[i] * (x.time() - delay_) + phase_[i]));
-    }
-    return sum;
+    return {};
   }
 
-  // The filtered noise at t: the filter's exact response to white-noise samples joined
-  // by a Catmull-Rom cubic, whose slope is continuous: the road is then C2, with no kinks
-  // for the solver to resolve. Heights at the sample times are cached as they are needed
-  // (a model's components serve one simulation at a time).
-  double filtered_noise(double time) const {
-    const double t = time - delay_;
-    if (t <= 0.0) return 0.0;
-    const auto sample = static_cast<std::size_t>(t / noise_period_);
-    while (noise_heights_.size() <= sample) {
-      const std::size_t k = noise_heights_.size();
-      noise_heights_.push_back(
-          k == 0 ? 0.0 : noise_response(k - 1, noise_heights_.back(), noise_period_));
-    }
-    return noise_response(sample, noise_heights_[sample],
-                          t - static_cast<double>(sample) * noise_period_);
-  }
-
-  // The noise at sample j: 0 at and before the first, then unit normals (kept, as each is
-  // read by the four noise periods around it at every residual).
-  double noise_sample(long long j) const {
-    if (j <= 0) return 0.0;
-    const auto index = static_cast<std::size_t>(j - 1);
-    while (noise_samples_.size() <= index)
-      noise_samples_.push_back(standard_normal(noise_samples_.size()));
-    return noise_samples_[index];
-  }
-
-  // z(t_k + tau) from z(t_k) for z' = -a z + g w(tau), w the cubic through the samples
-  // k-1 .. k+2: a polynomial particular solution plus the decaying homogeneous part.
-  double noise_response(std::size_t k, double start, double tau) const {
-    const auto j = static_cast<long long>(k);
-    const double w0 = noise_sample(j - 1), w1 = noise_sample(j), w2 = noise_sample(j + 1),
-                 w3 = noise_sample(j + 2);
-    const double period = noise_period_;
-    const double c[4] = {w1, 0.5 * (w2 - w0) / period,
-                         0.5 * (2 * w0 - 5 * w1 + 4 * w2 - w3) / (period * period),
-                         0.5 * (-w0 + 3 * w1 - 3 * w2 + w3) / (period * period * period)};
-    const double a = pole_, g = gain_;
-    double d[4];
-    d[3] = g * c[3] / a;
-    d[2] = (g * c[2] - 3.0 * d[3]) / a;
-    d[1] = (g * c[1] - 2.0 * d[2]) / a;
-    d[0] = (g * c[0] - d[1]) / a;
-    const double particular = d[0] + tau * (d[1] + tau * (d[2] + tau * d[3]));
-    return particular + (start - d[0]) * std::exp(-a * tau);
-  }
-
-  // A standard normal number by Box-Muller from two uniforms of (seed, index).
-  double standard_normal(std::size_t index) const {
-    const double u1 = uniform_from(seed_, 2 * index), u2 = uniform_from(seed_, 2 * index + 1);
-    return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-
-  double step_height(double t, double previous, double level, double step_time) const {
-    if (rise_time_ <= 0.0 || t >= step_time + rise_time_) return level;
+  RoadPoint step_point(double t, double previous, double level, double step_time) const {
+    if (rise_time_ <= 0.0 || t >= step_time + rise_time_) return {level, 0.0};
     const double s = (t - step_time) / rise_time_;
-    return previous + (level - previous) * 0.5 * (1.0 - std::cos(std::numbers::pi * s));
+    const double rise = level - previous;
+    return {previous + rise * 0.5 * (1.0 - std::cos(std::numbers::pi * s)),
+            rise * 0.5 * std::numbers::pi / rise_time_ * std::sin(std::numbers::pi * s)};
   }
 
   Kind kind_ = Kind::kRandomSteps;
   double delay_ = 0.0;
   std::uint64_t seed_ = 1;
   double minimum_ = 0.0, maximum_ = 0.0, period_ = 0.0, first_step_ = 0.0, rise_time_ = 0.0;
-  double pole_ = 0.0, gain_ = 0.0, noise_period_ = 0.0;
-  mutable std::vector<double> noise_heights_;  // filtered heights at the sample times
-  mutable std::vector<double> noise_samples_;  // the unit normals w_1, w_2, ...
-  std::vector<double> amplitude_, omega_, phase_;
-  PortId output_;
+  HarmonicSum harmonics_;
+  FilteredNoise noise_;
+  CoherentFilteredNoise coherent_noise_;
+  PortId output_, rate_output_;
   ModeId previous_, level_, step_time_, count_;
 };
 

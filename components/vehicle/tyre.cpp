@@ -27,7 +27,8 @@ class Tyre final : public ContactComponent<Tyre> {
       "  linear: Fxw = Cx kappa, Fyw = -Ca alpha;  dugoff: saturated by mu Fz (lambda law)\n"
       "  torque on the wheel -R (Fxw + f_r Fz tanh(w R/v_s))  (rolling resistance: a moment)\n"
       "  Fx = Fxw cos d - Fyw sin d, Fy = Fxw sin d + Fyw cos d on the hub's x and y nets\n"
-      "  vertical: as vehicle.tyre_vertical";
+      "  vertical: as vehicle.tyre_vertical (damping_on relative: c on z_road' - v_hub, from "
+      "road_rate)";
 
   explicit Tyre(Builder& b) : ContactComponent(b) {
     radius_ = b.real("radius", "m", std::nullopt, Bounds::positive(), "effective rolling radius");

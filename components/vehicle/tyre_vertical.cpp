@@ -4,18 +4,22 @@
 namespace hpsim {
 
 // Vertical tyre: a point-contact spring and damper between the road height (a signal)
-// and the hub, that can lift off (see VerticalContact).
-// The damping acts on the hub velocity only: paper Eq. 19 applies c to (z_r' - z_us'),
-// which is a train of impulses on the random-step road.
+// and the hub, that can lift off (see VerticalContact for the two damping laws).
 class TyreVertical final : public ContactComponent<TyreVertical> {
  public:
   static constexpr const char* kDescription =
       "Vertical tyre: point-contact spring and damper on a road height signal, with lift-off.\n"
       "  compression d = d0 + z_road - x_hub,  dx_hub/dt = v_hub\n"
-      "  in contact: F = k d - c v_hub (F >= 0, pushes the hub up); airborne: F = 0\n"
-      "  damping on the hub velocity only (the road may step); d0 is set by the static-\n"
-      "  equilibrium solve; in contact while min(k d, k d - c v_hub) > 0: lift-off and\n"
-      "  touch-down are the events of that one function\n"
+      "  damped velocity v = v_hub - z_road' (damping_on relative: F = k d + c d', paper\n"
+      "    Eq. 19; z_road' from road_rate, e.g. vehicle.road's dy) or v = v_hub (hub)\n"
+      "  in contact: F = k d - c v (F >= 0, pushes the hub up); airborne: F = 0\n"
+      "  in contact while min(k d, k d - c v) > 0: lift-off and touch-down are the events\n"
+      "  of that one function; d0 is set by the static-equilibrium solve\n"
+      "  relative is the Kelvin-Voigt tyre of the paper and the closed-form quarter car; its\n"
+      "  c z_road' is an impulse where the road steps at once (give the steps a rise time).\n"
+      "  hub damps the hub against the ground instead: finite on ideal steps, but without\n"
+      "  c z_road' the linear quarter car's response is 2 % low at 1 Hz, 19 % at 3.5 Hz,\n"
+      "  57 % at 10 Hz (c = 6000 N s/m, k = 180 kN/m)\n"
       "  load_change = F - F(t0): the dynamic tyre load";
 
   explicit TyreVertical(Builder& b) : ContactComponent(b) {

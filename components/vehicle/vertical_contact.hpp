@@ -1,8 +1,15 @@
 // The vertical contact of a tyre with the road, shared by the tyre components.
 //   compression d = d0 + z_road - x_hub,   dx_hub/dt = v_hub
-//   in contact: F = k d - c v_hub (pushes the hub up, F >= 0);  airborne: F = 0
-//   contact holds while g = min(k d, k d - c v_hub) > 0: the tyre is compressed and
-//   its spring and damper together still push
+//   damped velocity v = v_hub - z_road' (damping_on: relative, paper Eq. 19: F = k d + c d')
+//                   v = v_hub           (damping_on: hub)
+//   in contact: F = k d - c v (pushes the hub up, F >= 0);  airborne: F = 0
+//   contact holds while g = min(k d, k d - c v) > 0: the tyre is compressed and its spring
+//   and damper together still push
+// The relative law is the Kelvin-Voigt tyre of the paper and of the closed-form quarter car;
+// it needs the road's rate, which is unbounded where the road steps. The hub law damps the
+// hub against the ground frame instead: finite on a road of ideal steps, but it leaves out
+// the c z_road' the road feeds through the tyre (the response of the linear quarter car of
+// models/quarter_car is then 2 % low at 1 Hz, 19 % at 3.5 Hz, 57 % at 10 Hz).
 // d0, the static compression, is free at rest (the static-equilibrium solve sets it);
 // lift-off (g falls to 0) and touch-down (g rises to 0) are events of the one function g,
 // so a tyre that leaves the road while still compressed (its damper pulling it off)
@@ -25,8 +32,16 @@ class VerticalContact {
     damping_ = b.real("damping", "N*s/m", 0.0, Bounds::non_negative(), "radial damping c");
     const double d0 = b.real("compression0", "m", 0.0, Bounds::any(),
                              "static compression (guess; set by start: equilibrium)");
+    const bool relative = b.choice("damping_on", {"relative", "hub"}, "relative",
+                                   "velocity the damping acts on: relative (v_hub - z_road', "
+                                   "paper Eq. 19) or hub (v_hub)") == "relative";
     hub_ = b.port("hub", Domain::kTranslational, "wheel hub (vertical)");
     road_ = b.signal_input("road", "road height under the tyre [m]");
+    // Without damping the relative law has no use for the road's rate either.
+    reads_road_rate_ = relative && damping_ > 0.0;
+    road_rate_ = b.signal_input("road_rate", "road height rate z_road' [m/s] (damping_on relative)",
+                                !reads_road_rate_);
+    if (!reads_road_rate_) b.unread_input(road_rate_);
     hub_position_ = b.differential("x_hub", "m", 0.0, 0.01, "hub position");
     static_compression_ = b.differential("d0", "m", d0, 0.01, "static compression");
     b.free_at_rest(static_compression_);
@@ -53,8 +68,9 @@ class VerticalContact {
   // The vertical load; stamps it on the hub and writes the contact's state equations.
   template <class S>
   S apply(Equations<S>& x) const {
-    const S load =
-        x.mode(contact_) > 0.5 ? stiffness_ * compression(x) - damping_ * x.across(hub_) : S(0.0);
+    const S load = x.mode(contact_) > 0.5
+                       ? stiffness_ * compression(x) - damping_ * damped_velocity(x)
+                       : S(0.0);
     x.add_through(hub_, -load);
     x.set_residual(hub_position_, x.derivative(hub_position_) - x.across(hub_));
     x.set_residual(static_compression_, x.derivative(static_compression_));
@@ -69,7 +85,7 @@ class VerticalContact {
 
   // A tyre that starts above the road starts airborne.
   void initialize_modes(const LocalState& x, Modes& modes) const {
-    const double load = stiffness_ * compression(x) - damping_ * x.across(hub_);
+    const double load = stiffness_ * compression(x) - damping_ * damped_velocity(x);
     const bool in_contact = contact_function(x) > 0.0;
     modes.set(contact_, in_contact ? 1.0 : 0.0);
     modes.set(start_load_, in_contact ? load : 0.0);
@@ -92,14 +108,21 @@ class VerticalContact {
   }
 
  private:
-  // min(k d, k d - c v_hub): positive exactly when the tyre is compressed and pushes.
+  // The velocity the damper acts on: v_hub - z_road' or v_hub.
+  template <class S>
+  S damped_velocity(const Equations<S>& x) const {
+    return reads_road_rate_ ? x.across(hub_) - x.signal(road_rate_) : x.across(hub_);
+  }
+
+  // min(k d, k d - c v): positive exactly when the tyre is compressed and pushes.
   double contact_function(const LocalState& x) const {
     const double spring = stiffness_ * compression(x);
-    return std::min(spring, spring - damping_ * x.across(hub_));
+    return std::min(spring, spring - damping_ * damped_velocity(x));
   }
 
   double stiffness_ = 0.0, damping_ = 0.0;
-  PortId hub_, road_;
+  bool reads_road_rate_ = false;  // damping_on relative, with damping: v = v_hub - z_road'
+  PortId hub_, road_, road_rate_;
   VarId hub_position_, static_compression_;
   ModeId contact_, start_load_;
 };

@@ -5,13 +5,14 @@ include_parameters: parameters.yaml
 components:
   road: {type: vehicle.road, kind: random_steps, min: $road_min, max: $road_max,
          period: $road_period, rise_time: $road_rise_time, seed: $seed}
-  tyre: {type: vehicle.tyre_vertical, stiffness: $k_us, damping: $c_us}
+  tyre: {type: vehicle.tyre_vertical, stiffness: $k_us, damping: $c_us, damping_on: $tyre_damping_on}
   wheel: {type: translational.mass, mass: $m_us, gravity: true}
   spring: {type: translational.spring, stiffness: $k_s}
   damper: {subsystem: ../dampers/hydraulic.yaml}
   body: {type: translational.mass, mass: $m_s, gravity: true}
 connections:
   - [road.y, tyre.road]
+  - [road.dy, tyre.road_rate]
   - [tyre.hub, wheel.p, spring.a, damper.lower]
   - [spring.b, damper.upper, body.p]
 outputs:

@@ -1,7 +1,6 @@
 # Quarter car (paper Eqs. 18-19) with a linear spring and damper, on the paper's
-# random-step road, started at static equilibrium. The reference for the closed-form
-# frequency response test (with a sine road: --set road.kind=sine is not enough, the
-# test builds its own sine road).
+# random-step road, started at static equilibrium. On a sine road (--set road.kind=sine)
+# it is the closed-form quarter car of tests/test_quarter_car.cpp.
 model: quarter_car_linear
 include_parameters: parameters.yaml
 parameters:
@@ -9,13 +8,14 @@ parameters:
 components:
   road: {type: vehicle.road, kind: random_steps, min: $road_min, max: $road_max,
          period: $road_period, rise_time: $road_rise_time, seed: $seed}
-  tyre: {type: vehicle.tyre_vertical, stiffness: $k_us, damping: $c_us}
+  tyre: {type: vehicle.tyre_vertical, stiffness: $k_us, damping: $c_us, damping_on: $tyre_damping_on}
   wheel: {type: translational.mass, mass: $m_us, gravity: true}
   spring: {type: translational.spring, stiffness: $k_s}
   damper: {type: translational.damper, damping: $c_s}
   body: {type: translational.mass, mass: $m_s, gravity: true}
 connections:
   - [road.y, tyre.road]
+  - [road.dy, tyre.road_rate]
   - [tyre.hub, wheel.p, spring.a, damper.a]
   - [spring.b, damper.b, body.p]
 outputs:
@@ -25,4 +25,5 @@ outputs:
   tyre_load: tyre.load_change
   unsprung_acc: wheel.a
   road: road.y
+  road_rate: road.dy
 simulation: {t_end: 20 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}

@@ -11,6 +11,9 @@ parameters:
   spring_preload: 0 N   # spring force at zero deflection (negative: pushing the body up)
   delay: 0 s
   road_phase: 0 rad
+  road_coherence: none   # the road's two-track coherence with the track of partner_seed
+  partner_seed: 0
+  track_spacing: 2 * $half_track
 ports:
   body: spring.b
   hub: spring.a
@@ -30,7 +33,9 @@ components:
           c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness,
           cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed,
           road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude,
-          road_frequency: $road_frequency, road_phase: $road_phase}
+          road_frequency: $road_frequency, road_phase: $road_phase,
+          road_coherence: $road_coherence, partner_seed: $partner_seed,
+          track_spacing: $track_spacing}
 connections:
   - [spring.b, damper.upper]
   - [spring.a, damper.lower, wheel.hub]
