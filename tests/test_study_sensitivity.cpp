@@ -314,8 +314,8 @@ TEST(SensitivityStudyErrors, EveryMistakeIsLocatedAndNamed) {
        14},
       {"zero nominal value",
        "kind: sensitivity\nmodel: ../quarter_car/linear.yaml\nparameters:\n"
-       "  road_rise_time: 5 %\nmetrics: [{output: sprung_acc}]\n",
-       "zero-width perturbation: its nominal value is 0 s", 4, 19},
+       "  road.delay: 5 %\nmetrics: [{output: sprung_acc}]\n",
+       "zero-width perturbation: its nominal value is 0 s", 4, 15},
       {"zero change", kHead + "parameters: {k: 0 %}\n" + kMetrics,
        "parameter 'k': zero-width perturbation: a change of '0 %'", 3, 17},
       {"equal low and high", kHead + "parameters:\n  k: {low: 90 N/m, high: 90 N/m}\n" + kMetrics,

@@ -163,13 +163,13 @@ def hysteresis(k, omega, amplitude, velocity):
 
 def locked_quarter_car_stroke_gain(frequency, strut_stiffness, car=None):
     """|stroke / road| of the quarter car whose strut has the (complex) stiffness
-    strut_stiffness; the tyre damping acts on the hub velocity, as vehicle.tyre_vertical
-    applies it."""
+    strut_stiffness; the tyre damps its deflection rate (paper Eq. 19), as the quarter
+    cars' vehicle.tyre_vertical does with damping_on: relative."""
     q = car or quarter_car_parameters()
     s = 2j * math.pi * frequency
     k = strut_stiffness
-    # [m_s s^2 + k, -k; -k, m_us s^2 + c_t s + k + k_t] [x_s; x_u] = [0; k_t z]
+    # [m_s s^2 + k, -k; -k, m_us s^2 + c_t s + k + k_t] [x_s; x_u] = [0; (k_t + c_t s) z]
     matrix = np.array([[q["m_s"] * s * s + k, -k],
                        [-k, q["m_us"] * s * s + q["c_us"] * s + k + q["k_us"]]])
-    x = np.linalg.solve(matrix, np.array([0.0, q["k_us"]]))
+    x = np.linalg.solve(matrix, np.array([0.0, q["k_us"] + q["c_us"] * s]))
     return abs(x[0] - x[1])
