@@ -126,6 +126,18 @@ void warn_about_unconnected_ports(const hpsim::System& system) {
   for (const std::string& message : system.unconnected_port_warnings()) warn(message);
 }
 
+// "  trimmed: truck.level_a = 0.0812 m, truck.level_b = -0.00132\n", or "" without a trim.
+std::string trimmed_line(const std::vector<hpsim::TrimmedValue>& trimmed, int steps) {
+  if (trimmed.empty()) return "";
+  std::vector<std::string> values;
+  for (const hpsim::TrimmedValue& value : trimmed) {
+    values.push_back(fmt::format("{} = {:.7g}{}", value.name, value.value,
+                                 value.unit == "1" ? "" : " " + value.unit));
+  }
+  return fmt::format("  trimmed: {}{}\n", fmt::join(values, ", "),
+                     steps > 0 ? fmt::format(" (at rest after {} pseudo-time steps)", steps) : "");
+}
+
 int command_run(const std::string& model_path, std::string output_path, const LoadOptions& options,
                 bool quiet, bool metrics, const std::string& metrics_from) {
   const auto start = std::chrono::steady_clock::now();
@@ -173,6 +185,7 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
         stats.unknowns, stats.nonzeros, stats.nonzeros_ever_nonzero, stats.linear_solver,
         stats.steps, stats.residual_evaluations, stats.jacobian_evaluations,
         stats.zero_crossing_events, stats.sample_hits, stats.restarts, seconds);
+    std::cout << trimmed_line(stats.trimmed, stats.trim_steps);
   }
   if (metrics) {
     std::cout << fmt::format("\nmetrics over t >= {:g} s:\n", from)
@@ -289,6 +302,7 @@ int command_linearize(const std::string& model_path, const LoadOptions& load_opt
   std::cout << fmt::format(
       "{}: modes about the start state (t = {:g} s){}\n", model.name, t,
       options.max_frequency > 0 ? fmt::format(", up to {:g} Hz", options.max_frequency) : "");
+  std::cout << trimmed_line(system.trimmed(), 0);
   // Free rigid-body motions (travel, heading) and integrators have eigenvalues that are
   // zero up to round-off in the Jacobian; listing them would only add noise.
   const double slowest_listed = 1e-3;

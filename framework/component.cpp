@@ -107,12 +107,14 @@ ParameterValue Builder::read_or_default(ParameterSpec spec,
     value.integer = static_cast<long long>(placeholder_inside(spec.bounds));
     value.list = {0.0, 1.0};
     if (!spec.choices.empty()) value.text = spec.choices.front();
-    return value;
   } else {
     reader_.fail(spec.name, fmt::format("missing required parameter '{}' ({}{})", spec.name,
                                         spec.description, unit_suffix(spec.unit)));
   }
-  if (reader_.describing()) return value;
+  if (reader_.describing()) {
+    declaration_.parameter_values.push_back(value);
+    return value;
+  }
   switch (spec.kind) {
     case ParameterKind::kReal:
       check_bounds(spec, value.real);
@@ -134,6 +136,7 @@ ParameterValue Builder::read_or_default(ParameterSpec spec,
     case ParameterKind::kText:
       break;
   }
+  declaration_.parameter_values.push_back(value);
   return value;
 }
 

@@ -176,6 +176,9 @@ struct SamplePeriod {
 // Everything a component declared.
 struct Declaration {
   std::vector<ParameterSpec> parameters;
+  // The value each parameter took (given or its default), in `parameters` order: what a
+  // component is rebuilt from when a trim changes one of them (framework/trim.hpp).
+  std::vector<ParameterValue> parameter_values;
   std::vector<PortSpec> ports;
   std::vector<VariableSpec> variables;
   std::vector<NamedSpec> observables;

@@ -88,6 +88,44 @@ struct SimulationSettings {
   double max_rows = 1e8;  // output rows a run may write; more is refused before it starts
 };
 
+// A `trim:` section (docs/netlist-format.md): parameters the start procedure solves so
+// that the model rests with the named states (or observables) at the given values.
+struct TrimEffect {
+  int component = -1;
+  int parameter = -1;  // index into the component's declared parameters (a real one)
+  double slope = 0.0;  // d parameter / d unknown, both in SI
+};
+
+struct TrimUnknown {
+  std::string name;    // qualified like a --set name: "truck.level_a", "spring.preload"
+  std::string unit;    // the unit its value is shown in ("m", "N", "1")
+  double value = 0.0;  // as loaded (SI): the solve's first guess
+  SourceLocation location;
+  // The component parameters it acts on; each is linear in the unknowns.
+  std::vector<TrimEffect> effects;
+};
+
+struct TrimTarget {
+  std::string name;  // as written, qualified: "truck.body.pitch"
+  Output source;     // the state, port or observable held at `value`
+  double value = 0.0;
+  SourceLocation location;
+};
+
+// What a trim solved: an unknown's name, value (SI) and unit.
+struct TrimmedValue {
+  std::string name;
+  double value = 0.0;
+  std::string unit;
+};
+
+struct Trim {
+  std::vector<TrimUnknown> unknowns;
+  std::vector<TrimTarget> targets;
+  SourceLocation location;  // of the first `trim:` section
+  bool empty() const { return unknowns.empty(); }
+};
+
 struct Model {
   std::string name;
   std::string file;
@@ -96,6 +134,7 @@ struct Model {
   std::vector<Net> nets;  // declared connections; unconnected ports get their own net
   std::vector<Output> outputs;
   SimulationSettings settings;
+  Trim trim;
 
   // Index of the component called `name`, or -1.
   int find_component(const std::string& name) const;

@@ -16,6 +16,12 @@
 
 namespace hpsim {
 
+// Every this many Jacobians a coloured component is evaluated in full once: a branch of
+// its law that the structure's detection did not see can then hide in no colour's sum
+// for long (an entry outside the structure that shares its colour's row with one inside
+// would be added to that one).
+constexpr int kColouredJacobiansPerFull = 32;
+
 System::System(const Model& model) : model_(model) {
   build_nets();
   throw_if_interrupted("while assembling the system");
@@ -29,7 +35,7 @@ System::System(const Model& model) : model_(model) {
   find_unconnected_ports();
   std::vector<int> switching, observed;
   for (std::size_t c = 0; c < slots_.size(); ++c) {
-    if (!slots_[c].instance->component->declaration().zero_crossings.empty())
+    if (!slots_[c].component->declaration().zero_crossings.empty())
       switching.push_back(static_cast<int>(c));
   }
   zero_crossing_signal_drivers_ = signal_drivers_upstream_of(switching);
@@ -47,14 +53,14 @@ System::System(const Model& model) : model_(model) {
 
 std::vector<int> System::signal_drivers_upstream_of(const std::vector<int>& readers) const {
   auto drives_signal = [&](int c) {
-    const auto& ports = slots_[c].instance->component->declaration().ports;
+    const auto& ports = slots_[c].component->declaration().ports;
     return std::any_of(ports.begin(), ports.end(), [](const PortSpec& port) {
       return port.direction == PortDirection::kOutput;
     });
   };
   // The driver of what port p of component c reads, or -1.
   auto input_driver = [&](int c, std::size_t p) {
-    const auto& ports = slots_[c].instance->component->declaration().ports;
+    const auto& ports = slots_[c].component->declaration().ports;
     if (ports[p].direction != PortDirection::kInput) return -1;
     const int net = slots_[c].port_net[p];
     return net >= 0 ? nets_[net].driver : -1;
@@ -103,11 +109,11 @@ const double* System::refresh_signals(const std::vector<int>& drivers, double t,
     Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                                 modes_.data() + slot.mode_offset, nullptr);
     try {
-      slot.instance->component->evaluate(equations);
+      slot.component->evaluate(equations);
     } catch (...) {
       component_failed(slot, "residual", t);
     }
-    const auto& ports = slot.instance->component->declaration().ports;
+    const auto& ports = slot.component->declaration().ports;
     for (std::size_t p = 0; p < ports.size(); ++p) {
       if (ports[p].direction != PortDirection::kOutput) continue;
       // The driver's equation is y_net - value = 0: its residual is how far y_net is off.
@@ -123,7 +129,7 @@ void System::build_range_checks() {
   for (std::size_t c = 0; c < slots_.size(); ++c) {
     const Slot& slot = slots_[c];
     bool observed = false;
-    for (const RangeSpec& range : slot.instance->component->declaration().ranges) {
+    for (const RangeSpec& range : slot.component->declaration().ranges) {
       RangeCheck check{static_cast<int>(c), range, -1};
       if (range.target == RangeSpec::Target::kPort) {
         check.unknown = slot.port_net[range.index];
@@ -184,8 +190,7 @@ std::vector<std::string> System::unconnected_port_warnings() const {
 
 bool System::same_modes(int component, const std::vector<double>& modes) const {
   const Slot& slot = slots_[component];
-  const auto count =
-      static_cast<std::ptrdiff_t>(slot.instance->component->declaration().modes.size());
+  const auto count = static_cast<std::ptrdiff_t>(slot.component->declaration().modes.size());
   return std::equal(modes_.begin() + slot.mode_offset, modes_.begin() + slot.mode_offset + count,
                     modes.begin() + slot.mode_offset);
 }
@@ -212,7 +217,7 @@ std::string System::component_label(int component) const {
 std::vector<System::Incident> System::incidents() const {
   std::vector<Incident> found;
   for (std::size_t c = 0; c < slots_.size(); ++c) {
-    const auto& modes = slots_[c].instance->component->declaration().modes;
+    const auto& modes = slots_[c].component->declaration().modes;
     for (std::size_t m = 0; m < modes.size(); ++m) {
       const double count = modes_[slots_[c].mode_offset + m];
       if (modes[m].incident_counter && count != 0.0)
@@ -401,7 +406,7 @@ std::string System::variable_name(int index) const {
   }
   const Slot& slot = slots_[slot_index];
   const int local = index - slot.global_var[slot.layout.num_port_vars];
-  return slot.instance->name + "." + slot.instance->component->declaration().variables[local].name;
+  return slot.instance->name + "." + slot.component->declaration().variables[local].name;
 }
 
 std::string System::variable_owner(int index) const {
@@ -437,6 +442,7 @@ void System::build_slots() {
     const Declaration& declaration = instance.component->declaration();
     Slot slot;
     slot.instance = &instance;
+    slot.component = instance.component.get();
     slot.port_net = port_nets_[c];
     slot.layout.port_var.assign(declaration.ports.size(), -1);
     slot.layout.port_row.assign(declaration.ports.size(), -1);
@@ -555,7 +561,7 @@ std::vector<std::vector<double>> System::reachable_modes(std::size_t slot_index)
   // mode found so far (a tyre's contact, a valve open or shut), a few at most.
   constexpr std::size_t kMostModes = 8;
   const Slot& slot = slots_[slot_index];
-  const Declaration& declaration = slot.instance->component->declaration();
+  const Declaration& declaration = slot.component->declaration();
   const auto first = modes_.begin() + slot.mode_offset;
   std::vector<std::vector<double>> found{
       std::vector<double>(first, first + static_cast<std::ptrdiff_t>(declaration.modes.size()))};
@@ -567,7 +573,7 @@ std::vector<std::vector<double>> System::reachable_modes(std::size_t slot_index)
                              local_yp_.data(), local_r_.data(), found[k].data(), nullptr);
       Modes modes(next);
       try {
-        slot.instance->component->on_zero_crossing(static_cast<int>(crossing), 1, state, modes);
+        slot.component->on_zero_crossing(static_cast<int>(crossing), 1, state, modes);
       } catch (...) {
         continue;  // the run reports it if the switch ever happens
       }
@@ -605,7 +611,7 @@ template <class Mark>
 void System::sample_structure(std::size_t slot_index, double t, const double* modes, Mark& mark) {
   Slot& slot = slots_[slot_index];
   const std::size_t num_vars = slot.global_var.size();
-  const Component& component = *slot.instance->component;
+  const Component& component = *slot.component;
   // The same states for every run of a model: the pattern, and so the factorization's
   // rounding, never differ between runs.
   SplitMix64 random(0x5eed + slot_index);
@@ -758,6 +764,25 @@ LocalState System::local_state(const Slot& slot, double t) {
                     modes_.data() + slot.mode_offset, nullptr);
 }
 
+void System::replace_component(int index, std::unique_ptr<Component> component) {
+  Slot& slot = slots_.at(index);
+  const Declaration& old_declaration = slot.component->declaration();
+  const Declaration& new_declaration = component->declaration();
+  if (new_declaration.ports.size() != old_declaration.ports.size() ||
+      new_declaration.variables.size() != old_declaration.variables.size() ||
+      new_declaration.modes.size() != old_declaration.modes.size() ||
+      new_declaration.zero_crossings.size() != old_declaration.zero_crossings.size() ||
+      new_declaration.observables.size() != old_declaration.observables.size()) {
+    throw std::logic_error("a replacement component must declare the interface it replaces");
+  }
+  replacements_.resize(slots_.size());
+  slot.component = component.get();
+  replacements_[index] = std::move(component);
+  // Its Jacobian is evaluated in full next time: other parameter values can reach
+  // entries outside the structure detected with the old ones.
+  slot.coloured_jacobians = kColouredJacobiansPerFull;
+}
+
 void System::set_settling(bool on, double frozen_time, double damping) {
   settling_ = on;
   frozen_time_ = frozen_time;
@@ -776,7 +801,7 @@ bool System::residual(double time, const double* y, const double* yp, double* r)
       Equations<double> equations(slot.direct_layout, t, y, yp, r, modes_.data() + slot.mode_offset,
                                   nullptr);
       equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
-      slot.instance->component->evaluate(equations);
+      slot.component->evaluate(equations);
     }
   } catch (...) {
     component_failed(*current, "residual", t);
@@ -802,7 +827,7 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
                                 modes_.data() + slot.mode_offset, nullptr);
     equations.set_settling_damping(settling_ ? settling_damping_ : 0.0);
     try {
-      slot.instance->component->evaluate(equations);
+      slot.component->evaluate(equations);
     } catch (...) {
       component_failed(slot, "residual", t);
     }
@@ -820,19 +845,13 @@ bool System::residual_checked(double t, const double* y, const double* yp, doubl
   return finite;
 }
 
-// Every this many Jacobians a coloured component is evaluated in full once: a branch of
-// its law that the structure's detection did not see can then hide in no colour's sum
-// for long (an entry outside the structure that shares its colour's row with one inside
-// would be added to that one).
-constexpr int kColouredJacobiansPerFull = 32;
-
 template <class D>
 bool System::coloured_local_jacobian(Slot& slot, double t, double cj, std::vector<D>& ys,
                                      std::vector<D>& yps, std::vector<D>& rs, double* values) {
   const int num_colours = slot.num_colours;
   coloured_entries_.assign(slot.global_row.size() * num_colours, 0.0);
   evaluate_grouped_local_jacobian(
-      *slot.instance->component, slot.layout, t, local_y_.data(), local_yp_.data(),
+      *slot.component, slot.layout, t, local_y_.data(), local_yp_.data(),
       modes_.data() + slot.mode_offset, cj, slot.colour_of_var.data(), num_colours, ys, yps, rs,
       [&](int row, int colour, double value) {
         coloured_entries_[row * num_colours + colour] = value;
@@ -866,7 +885,7 @@ void System::local_jacobian(std::size_t slot_index, double t, double cj, std::ve
   slot.coloured_jacobians = 0;
   const std::int64_t* positions = slot.jacobian_position.data();
   evaluate_local_jacobian(
-      *slot.instance->component, slot.layout, t, local_y_.data(), local_yp_.data(),
+      *slot.component, slot.layout, t, local_y_.data(), local_yp_.data(),
       modes_.data() + slot.mode_offset, cj, ys, yps, rs,
       [&](int row, int var, double value) {
         const std::int64_t position = positions[row * num_vars + var];
@@ -931,13 +950,13 @@ void System::locate_non_finite_jacobian(double t, double cj, const double* y, co
                                             variable_name(slot.global_var[var])};
     };
     if (slot.global_var.size() <= 4) {
-      evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
-                              local_yp_.data(), modes_.data() + slot.mode_offset, cj, small_y_,
-                              small_yp_, small_r_, record);
+      evaluate_local_jacobian(*slot.component, slot.layout, t, local_y_.data(), local_yp_.data(),
+                              modes_.data() + slot.mode_offset, cj, small_y_, small_yp_, small_r_,
+                              record);
     } else {
-      evaluate_local_jacobian(*slot.instance->component, slot.layout, t, local_y_.data(),
-                              local_yp_.data(), modes_.data() + slot.mode_offset, cj, large_y_,
-                              large_yp_, large_r_, record);
+      evaluate_local_jacobian(*slot.component, slot.layout, t, local_y_.data(), local_yp_.data(),
+                              modes_.data() + slot.mode_offset, cj, large_y_, large_yp_, large_r_,
+                              record);
     }
     if (first_non_finite_) return;
   }
@@ -951,13 +970,13 @@ std::string System::row_name(int row) const {
 void System::zero_crossings(double t, const double* state, const double* yp, double* g) {
   const double* y = refresh_signals(zero_crossing_signal_drivers_, t, state, yp);
   for (const Slot& slot : slots_) {
-    const auto count = slot.instance->component->declaration().zero_crossings.size();
+    const auto count = slot.component->declaration().zero_crossings.size();
     if (count == 0) continue;
     gather(slot, y, yp);
     const LocalState state = local_state(slot, t);
     try {
-      slot.instance->component->zero_crossings(
-          state, std::span<double>(g + slot.zero_crossing_offset, count));
+      slot.component->zero_crossings(state,
+                                     std::span<double>(g + slot.zero_crossing_offset, count));
     } catch (...) {
       component_failed(slot, "zero-crossing functions", t);
     }
@@ -966,7 +985,7 @@ void System::zero_crossings(double t, const double* state, const double* yp, dou
 
 void System::handle_zero_crossings(double t, const double* y, const double* yp, const int* found) {
   for (const Slot& slot : slots_) {
-    const Declaration& declaration = slot.instance->component->declaration();
+    const Declaration& declaration = slot.component->declaration();
     const auto count = declaration.zero_crossings.size();
     if (count == 0) continue;
     gather(slot, y, yp);
@@ -976,7 +995,7 @@ void System::handle_zero_crossings(double t, const double* y, const double* yp, 
       const int direction = found[slot.zero_crossing_offset + static_cast<int>(k)];
       if (direction == 0) continue;
       try {
-        slot.instance->component->on_zero_crossing(static_cast<int>(k), direction, state, modes);
+        slot.component->on_zero_crossing(static_cast<int>(k), direction, state, modes);
       } catch (...) {
         component_failed(slot, "zero-crossing handler", t);
       }
@@ -987,13 +1006,13 @@ void System::handle_zero_crossings(double t, const double* y, const double* yp, 
 bool System::initialize_modes(double t, const double* y, const double* yp) {
   const std::vector<double> before = modes_;
   for (const Slot& slot : slots_) {
-    const Declaration& declaration = slot.instance->component->declaration();
+    const Declaration& declaration = slot.component->declaration();
     if (declaration.modes.empty()) continue;
     gather(slot, y, yp);
     const LocalState state = local_state(slot, t);
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset, declaration.modes.size()));
     try {
-      slot.instance->component->initialize_modes(state, modes);
+      slot.component->initialize_modes(state, modes);
     } catch (...) {
       component_failed(slot, "mode initialization", t);
     }
@@ -1003,7 +1022,7 @@ bool System::initialize_modes(double t, const double* y, const double* yp) {
 
 std::string System::zero_crossing_name(int index) const {
   for (const Slot& slot : slots_) {
-    const auto& names = slot.instance->component->declaration().zero_crossings;
+    const auto& names = slot.component->declaration().zero_crossings;
     if (index >= slot.zero_crossing_offset &&
         index < slot.zero_crossing_offset + static_cast<int>(names.size())) {
       return slot.instance->name + "." + names[index - slot.zero_crossing_offset];
@@ -1024,9 +1043,9 @@ void System::run_samples(const std::vector<int>& components, double t, const dou
     LocalState state = local_state(slot, t);
     state.set_observed_inputs(observed_inputs_.data());
     Modes modes(std::span<double>(modes_.data() + slot.mode_offset,
-                                  slot.instance->component->declaration().modes.size()));
+                                  slot.component->declaration().modes.size()));
     try {
-      slot.instance->component->on_sample(state, modes);
+      slot.component->on_sample(state, modes);
     } catch (...) {
       component_failed(slot, "sample handler", t);
     }
@@ -1062,7 +1081,7 @@ void System::evaluate_observables(const Slot& slot, double t, const double* y, c
   Equations<double> equations(slot.layout, t, local_y_.data(), local_yp_.data(), local_r_.data(),
                               modes_.data() + slot.mode_offset, local_observed_.data());
   try {
-    slot.instance->component->evaluate(equations);
+    slot.component->evaluate(equations);
   } catch (...) {
     component_failed(slot, "observables", t);
   }
@@ -1072,7 +1091,7 @@ double System::next_time_event(double t) const {
   double next = kInfinity;
   for (int c : timed_components_) {
     try {
-      next = std::min(next, slots_[c].instance->component->next_time_event(t));
+      next = std::min(next, slots_[c].component->next_time_event(t));
     } catch (...) {
       component_failed(slots_[c], "time events", t);
     }

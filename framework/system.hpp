@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -158,6 +159,17 @@ class System {
   // Unknowns the settling damps: the mechanical velocities.
   const std::vector<int>& damped_velocities() const { return damped_; }
 
+  // Puts `component` in the place of component `index`: the same type rebuilt with other
+  // parameter values (by a trim, framework/trim.hpp), so with the same interface.
+  void replace_component(int index, std::unique_ptr<Component> component);
+  // The global unknowns of component `index` (its ports' nets, then its variables) and the
+  // rows of its equations.
+  const std::vector<int>& component_unknowns(int index) const { return slots_[index].global_var; }
+  const std::vector<int>& component_rows(int index) const { return slots_[index].global_row; }
+  // The parameter values the start procedure's trim solved, once it has run.
+  const std::vector<TrimmedValue>& trimmed() const { return trimmed_; }
+  void set_trimmed(std::vector<TrimmedValue> values) { trimmed_ = std::move(values); }
+
   // Values of the model's outputs at (t, y, y').
   void outputs(double t, const double* y, const double* yp, double* values);
   // Zero-crossing functions and outputs are often asked for at a state that IDA
@@ -174,6 +186,7 @@ class System {
  private:
   struct Slot {
     const ComponentInstance* instance = nullptr;
+    const Component* component = nullptr;  // the instance's, or its replacement
     LocalLayout layout;
     // The same ports and variables addressed by global index: the residual evaluates
     // straight into the global vectors (a component's internal unknowns are consecutive).
@@ -285,6 +298,8 @@ class System {
   std::vector<UnconnectedPort> unconnected_;
   std::vector<int> zero_crossing_signal_drivers_, output_signal_drivers_, all_signal_drivers_;
   std::vector<double> refreshed_y_;
+  std::vector<std::unique_ptr<Component>> replacements_;  // by component; null: none
+  std::vector<TrimmedValue> trimmed_;
 
   // Scratch for local evaluation, sized for the largest component.
   std::vector<double> local_y_, local_yp_, local_r_, local_observed_;

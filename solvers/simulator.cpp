@@ -372,7 +372,17 @@ class Integrator {
     output_yp_ = new_serial_vector(n, context_);
     weights_ = new_serial_vector(n, context_);
     std::vector<double> start = system.start_y();
-    if (settings.start_at_equilibrium) solve_static_equilibrium(system, settings.t_start, start);
+    if (settings.start_at_equilibrium) {
+      solve_static_equilibrium(system, settings.t_start, start);
+    } else if (!system.model().trim.empty()) {
+      // The trim's rest state: where a settle starts; a given start only takes its values.
+      std::vector<double> rest = start;
+      statistics_.trim_steps = solve_trimmed_rest(system, settings.t_start, settings.settle_time,
+                                                  settings.settle_damping, rest)
+                                   .steps;
+      if (settings.start_settled) start = rest;
+    }
+    statistics_.trimmed = system.trimmed();
     std::copy(start.begin(), start.end(), N_VGetArrayPointer(y_));
     std::copy(system.start_yp().begin(), system.start_yp().end(), N_VGetArrayPointer(yp_));
     ida_ = IDACreate(context_);

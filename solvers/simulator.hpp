@@ -61,6 +61,8 @@ struct SolverStatistics {
   std::string linear_solver;
   std::vector<RangeViolation> violations;  // on_violation: warn; empty after a clean run
   std::vector<Incident> incidents;
+  std::vector<TrimmedValue> trimmed;  // what the model's trim solved (Model::trim)
+  int trim_steps = 0;                 // pseudo-time steps of the trimmed settle, if any
 };
 
 // What a run tells its caller while it goes (the CLI prints, a batch collects).

@@ -61,15 +61,21 @@ TEST(QuarterCar, LinearModelMatchesTheClosedFormFrequencyResponse) {
   }
 }
 
-TEST(QuarterCar, StartsAtStaticEquilibriumWithDeflectionMgOverK) {
+TEST(QuarterCar, StartsAtStaticEquilibriumWithItsSpringPreloadTrimmedToTheBodysWeight) {
+  // The trim holds the spring at its installed length (s = 0): its preload carries the
+  // body, -m_s g (a tension), and the tyre is compressed by the whole weight over k_us.
   const Model model = load_model(kModels + "linear.yaml");
   System system(model);
   std::vector<double> y = system.start_y();
   const EquilibriumReport report = solve_static_equilibrium(system, 0.0, y);
-  EXPECT_EQ(report.unknowns, 3);
+  EXPECT_EQ(report.unknowns, 4);  // spring and tyre deflections, the tyre's force, the preload
+  ASSERT_EQ(report.trimmed.size(), 1u);
+  EXPECT_EQ(report.trimmed[0].name, "spring.preload");
+  EXPECT_NEAR(report.trimmed[0].value, -kMs * 9.80665, 1e-9 * kMs * 9.80665);
+  EXPECT_EQ(report.trimmed[0].unit, "N");
   for (int i = 0; i < system.size(); ++i) {
     if (system.variable_name(i) == "spring.s") {
-      EXPECT_NEAR(y[i], -kMs * 9.80665 / kKs, 1e-10);
+      EXPECT_NEAR(y[i], 0.0, 1e-12);
     }
     if (system.variable_name(i) == "tyre.d0") {
       EXPECT_NEAR(y[i], (kMs + kMus) * 9.80665 / kKus, 1e-10);

@@ -147,7 +147,7 @@ TEST(Truck, WithoutDampingItConservesEnergy) {
   // At 20 m/s, so that the pitching body's world-vertical mounts and body-axis forward
   // motion must exchange energy exactly.
   const std::string text = testing::truck_netlist(
-      ", damper: linear, c_us: 0 N*s/m, road_kind: sine, speed: 20 m/s, rod_gas_force: 0 N, "
+      ", damper: linear, c_us: 0 N*s/m, road_kind: sine, speed: 20 m/s, "
       "longitudinal_stiffness: 1e-6 N, cornering_stiffness: 1e-6 N/rad",
       "simulation: {t_end: 2 s, output_interval: 5 ms, rtol: 1e-9, atol: 1e-9}\n");
   LoadOptions options;

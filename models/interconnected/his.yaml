@@ -4,8 +4,8 @@
 # between axles. The paper gives neither amplitude nor frequency: 1 Hz, near the bounce
 # mode, and the amplitude at which the standalone truck has the paper's RMS vertical
 # acceleration, 3.37 m/s^2 (calibrate_sine.py; docs/reproduction.md, "Interconnected
-# suspensions"). Through-rod dampers carry no static gas force, so the spring preloads
-# take none (rod_gas_force: 0 N).
+# suspensions"). Through-rod dampers carry no static gas force: the
+# trim of ../truck/truck.yaml finds spring preloads that carry the whole load.
 model: interconnected_his
 include_parameters: ../truck/parameters.yaml
 parameters:
@@ -14,7 +14,6 @@ parameters:
   quarter_turn: pi / 2 * 1 rad
 components:
   truck: {subsystem: ../truck/truck.yaml, damper: hydraulic, interconnection: link_orifices, k_ar: 0 N*m/rad,
-          rod_gas_force: 0 N,
           road_kind: sine, road_delays: 0, road_amplitude: $sine_amplitude,
           road_frequency: $sine_frequency, phase_2: $quarter_turn, phase_3: $quarter_turn,
           phase_6: $quarter_turn, phase_7: $quarter_turn, speed: $speed, seed: $seed}

@@ -24,4 +24,7 @@ outputs:
   damper_force: damper.force
   p_rebound: damper.p_rebound
   p_compression: damper.p_compression
+# The spring's preload is what carries the body at rest with the spring at its installed
+# length (s = 0), after the damper's static force: solved with the static equilibrium.
+trim: {unknowns: [spring.preload], targets: {spring.s: 0 m}}
 simulation: {t_end: 20 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}

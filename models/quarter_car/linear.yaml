@@ -25,4 +25,7 @@ outputs:
   tyre_load: tyre.load_change
   unsprung_acc: wheel.a
   road: road.y
+# The spring's preload is what carries the body at rest with the spring at its installed
+# length (s = 0), after the damper's static force: solved with the static equilibrium.
+trim: {unknowns: [spring.preload], targets: {spring.s: 0 m}}
 simulation: {t_end: 20 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}

@@ -30,4 +30,7 @@ outputs:
   q_cv2: damper.q_cv2
   q_cv3: damper.q_cv3
   q_cv4: damper.q_cv4
+# The spring's preload is what carries the body at rest with the spring at its installed
+# length (s = 0), after the damper's static force: solved with the static equilibrium.
+trim: {unknowns: [spring.preload], targets: {spring.s: 0 m}}
 simulation: {t_end: 20 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}

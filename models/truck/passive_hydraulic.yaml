@@ -4,7 +4,7 @@ model: truck_passive_hydraulic
 include_parameters: parameters.yaml
 components:
   # Through-rod hydraulic dampers carry no gas force: the springs take the whole load.
-  truck: {subsystem: truck.yaml, damper: hydraulic, rod_gas_force: 0 N, road_kind: $road_kind, road_class: $road_class,
+  truck: {subsystem: truck.yaml, damper: hydraulic, road_kind: $road_kind, road_class: $road_class,
           speed: $speed, seed: $seed, steer_angle: $steer_angle, steer_time: $steer_time}
 outputs:
   body_ax: truck.body_ax

@@ -18,20 +18,28 @@ parameters:
   phase_7: 0 rad
   phase_8: 0 rad
   right_track_seed_offset: 1000   # right wheels see another track; 0: a symmetric road
-  # Spring preloads so the body rests level with the dampers at mid-stroke: each axle's
-  # static load, less the gas force on the damper rods. With four axles the loads are not
-  # fixed by statics alone; they are taken proportional to k_i (a + b x_i), the loads of
-  # springs that deflect with a rigid, level body (force and pitch balance fix a, b).
-  rod_gas_force: 4877 N    # (7 MPa - 1 atm) x rod area 7.07 cm^2 (models/dampers)
+  # Spring seats: each spring's preload is its stiffness times an installation compression
+  # that is linear over the body's plan, level_a + level_b x + level_c y (x forward, y left of
+  # the CG, at the spring's corner). The trim below solves level_a, level_b and level_c with
+  # the truck at rest, so that the body rests level with the dampers at mid-stroke on
+  # average: whatever the dampers' gas forces, the wheels' weights and the tyres' deflections
+  # are, the static solution accounts for them (docs/reproduction.md, "Truck at rest").
+  # The values here are only the solve's first guess: a rigid, level body on the springs
+  # alone (force and pitch balance of k_i (a + b x_i)).
   S0: 2 * $k_s_front + 2 * $k_s_rear
   S1: $k_s_front * ($L1 + $L3) - $k_s_rear * ($L4 + $L2)
   S2: $k_s_front * ($L1^2 + $L3^2) + $k_s_rear * ($L4^2 + $L2^2)
   level_a: ($m_s * g_n / 2) / ($S0 - $S1^2 / $S2)
   level_b: -$level_a * $S1 / $S2
-  preload_1: -($k_s_front * ($level_a + $level_b * $L1) - $rod_gas_force)
-  preload_2: -($k_s_front * ($level_a + $level_b * $L3) - $rod_gas_force)
-  preload_3: -($k_s_rear * ($level_a - $level_b * $L4) - $rod_gas_force)
-  preload_4: -($k_s_rear * ($level_a - $level_b * $L2) - $rod_gas_force)
+  level_c: 0
+  preload_1: -$k_s_front * ($level_a + $level_b * $L1 + $level_c * $half_track)
+  preload_2: -$k_s_front * ($level_a + $level_b * $L1 - $level_c * $half_track)
+  preload_3: -$k_s_front * ($level_a + $level_b * $L3 + $level_c * $half_track)
+  preload_4: -$k_s_front * ($level_a + $level_b * $L3 - $level_c * $half_track)
+  preload_5: -$k_s_rear * ($level_a - $level_b * $L4 + $level_c * $half_track)
+  preload_6: -$k_s_rear * ($level_a - $level_b * $L4 - $level_c * $half_track)
+  preload_7: -$k_s_rear * ($level_a - $level_b * $L2 + $level_c * $half_track)
+  preload_8: -$k_s_rear * ($level_a - $level_b * $L2 - $level_c * $half_track)
 components:
   body: {type: vehicle.rigid_body, mass: $m_s, inertia_xx: $inertia_xx, inertia_yy: $inertia_yy,
          inertia_zz: $inertia_zz, u0: $speed, carried_mass: 8 * $m_us, z_ports: world,
@@ -40,13 +48,13 @@ components:
          points_y: [$half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track, $half_track, -$half_track],
          points_z: [-$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height, -$mount_height]}
   corner1: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_1, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed}
-  corner2: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_2, k_s: $k_s_front, spring_preload: $preload_1, delay: 0 s, seed: $seed + $right_track_seed_offset}
-  corner3: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_3, k_s: $k_s_front, spring_preload: $preload_2, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed}
-  corner4: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_4, k_s: $k_s_front, spring_preload: $preload_2, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
-  corner5: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_5, k_s: $k_s_rear, spring_preload: $preload_3, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed}
-  corner6: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_6, k_s: $k_s_rear, spring_preload: $preload_3, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
-  corner7: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_7, k_s: $k_s_rear, spring_preload: $preload_4, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed}
-  corner8: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_8, k_s: $k_s_rear, spring_preload: $preload_4, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
+  corner2: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_2, k_s: $k_s_front, spring_preload: $preload_2, delay: 0 s, seed: $seed + $right_track_seed_offset}
+  corner3: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_3, k_s: $k_s_front, spring_preload: $preload_3, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed}
+  corner4: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_4, k_s: $k_s_front, spring_preload: $preload_4, delay: $road_delays * ($L1 - $L3) / $speed, seed: $seed + $right_track_seed_offset}
+  corner5: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_5, k_s: $k_s_rear, spring_preload: $preload_5, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed}
+  corner6: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_6, k_s: $k_s_rear, spring_preload: $preload_6, delay: $road_delays * ($L1 + $L4) / $speed, seed: $seed + $right_track_seed_offset}
+  corner7: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_7, k_s: $k_s_rear, spring_preload: $preload_7, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed}
+  corner8: {subsystem: corner.yaml, damper: $damper, controller: $controller, m_us: $m_us, k_us: $k_us, c_us: $c_us, tyre_radius: $tyre_radius, longitudinal_stiffness: $longitudinal_stiffness, cornering_stiffness: $cornering_stiffness, wheel_inertia: $wheel_inertia, speed: $speed, road_kind: $road_kind, road_class: $road_class, road_amplitude: $road_amplitude, road_frequency: $road_frequency, road_phase: $phase_8, k_s: $k_s_rear, spring_preload: $preload_8, delay: $road_delays * ($L1 + $L2) / $speed, seed: $seed + $right_track_seed_offset}
   link1: {subsystem: ../interconnected/$interconnection.yaml}
   link2: {subsystem: ../interconnected/$interconnection.yaml}
   link3: {subsystem: ../interconnected/$interconnection.yaml}
@@ -168,3 +176,13 @@ outputs:
   tyre_force_6: corner6.tyre_force
   tyre_force_7: corner7.tyre_force
   tyre_force_8: corner8.tyre_force
+# The body level at rest (pitch and roll zero) and at the height where the dampers are at
+# mid-stroke on average: its CG as far below its start height as the tyres deflect on
+# average under the truck's weight (the body starts with every damper at mid-stroke on
+# undeflected tyres).
+trim:
+  unknowns: [level_a, level_b, level_c]
+  targets:
+    body.pitch: 0 rad
+    body.roll: 0 rad
+    body.Z: -($m_s + 8 * $m_us) * g_n / (8 * $k_us)
