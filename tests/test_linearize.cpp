@@ -104,15 +104,22 @@ TEST(Linearize, TruckBouncePitchAndRollAgainstHandCalculation) {
   const double carried_inertia =
       mount_depth * mount_depth * body_mass * wheels_mass / (body_mass + wheels_mass);
   stiffness(1, 1) -= gravity_moment;
-  const Eigen::Matrix2d mass = Eigen::Vector2d(body_mass, 43361.0 + carried_inertia).asDiagonal();
+  // The body's inertias as models/truck/parameters.yaml gives them.
+  const Declaration& body =
+      model.components[model.find_component("truck.body")].component->declaration();
+  const auto inertia = [&](const char* name) {
+    return body.parameter_values[body.find_parameter(name)].real;
+  };
+  const Eigen::Matrix2d mass =
+      Eigen::Vector2d(body_mass, inertia("inertia_yy") + carried_inertia).asDiagonal();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> bounce_pitch(stiffness, mass);
   const double bounce = std::sqrt(bounce_pitch.eigenvalues()(0)) / (2 * std::numbers::pi);
   const double pitch = std::sqrt(bounce_pitch.eigenvalues()(1)) / (2 * std::numbers::pi);
   const double half_track = 1.08, bar = 80000.0, tyre_roll = 2 * tyre * half_track * half_track;
   const double roll_stiffness = 4 * (kf + kr) * half_track * half_track +
                                 4 * bar * tyre_roll / (bar + tyre_roll) - gravity_moment;
-  const double roll =
-      std::sqrt(roll_stiffness / (5238.0 + carried_inertia)) / (2 * std::numbers::pi);
+  const double roll = std::sqrt(roll_stiffness / (inertia("inertia_xx") + carried_inertia)) /
+                      (2 * std::numbers::pi);
 
   // Each hand value must be matched by a mode within the tolerance in which that body
   // motion is the larger part (bounce and pitch share their two modes).

@@ -12,9 +12,16 @@ L1: 2.90 m             # paper: axle 1 ahead of the CG
 L3: 1.17 m             # paper: axle 2 ahead of the CG
 L4: 1.82 m             # paper: axle 3 behind the CG
 L2: 3.20 m             # paper: axle 4 behind the CG
-inertia_xx: 5238 kg*m^2    # Chrono MAN 10t 8x8 (10.8 t sprung mass)
-inertia_yy: 43361 kg*m^2
-inertia_zz: 44746 kg*m^2
+# Body inertias of the loaded 16 t body (the paper gives none), from a stated mass
+# distribution (docs/reproduction.md, "Truck body inertias"): Chrono's MAN 10t chassis
+# (10,785 kg; 5,238, 43,361, 44,746 kg m^2 about its COM, 2.248 m behind axle 1) with its
+# length scaled from its 7.0 m axle spread to the paper's 6.10 m (pitch and yaw x 0.759),
+# plus 5,215 kg of payload: dry gravel (1,500 kg/m^3) spread in an 8x4 tipper's 5.6 m x
+# 2.3 m body (0.27 m deep), its floor 0.25 m above the chassis COM, the body placed so
+# that the CG is where the paper's axle distances put it (centre 1.95 m behind the CG).
+inertia_xx: 8090 kg*m^2
+inertia_yy: 76400 kg*m^2
+inertia_zz: 79200 kg*m^2
 mount_height: 0.6 m    # chosen: CG above the suspension mounts and the roll axis
 tyre_radius: 0.499 m   # 335/65R22.5 (Chrono's truck tyre data)
 longitudinal_stiffness: 190 kN   # same source, per unit slip
