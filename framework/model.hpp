@@ -119,9 +119,19 @@ struct TrimmedValue {
   std::string unit;
 };
 
+// A signal held at a value while the trim is solved: a vehicle trimmed on level ground
+// holds the roads under its wheels at 0.
+struct TrimHold {
+  std::string name;  // as written, qualified: "truck.corner1.wheel.road.y"
+  Output source;     // a signal output port
+  double value = 0.0;
+  SourceLocation location;
+};
+
 struct Trim {
   std::vector<TrimUnknown> unknowns;
   std::vector<TrimTarget> targets;
+  std::vector<TrimHold> holds;
   SourceLocation location;  // of the first `trim:` section
   bool empty() const { return unknowns.empty(); }
 };

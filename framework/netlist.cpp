@@ -1487,14 +1487,15 @@ std::string coherent_unit(const Dimension& dimension) {
 void Loader::load_trim(const YAML::Node& node, Model& model) {
   if (!node) return;
   const char* const kShape =
-      "'trim:' must be a map {unknowns: [parameter, ...], targets: {component.item: value, ...}}";
+      "'trim:' must be a map {unknowns: [parameter, ...], targets: {component.item: value, ...}} "
+      "(and optionally hold: {component.port: value, ...})";
   if (!node.IsMap()) fail(node, kShape);
   check_map_keys(node, "trim");
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (key != "unknowns" && key != "targets") {
+    if (key != "unknowns" && key != "targets" && key != "hold") {
       fail(it->first,
-           fmt::format("unknown key '{}' in 'trim:' (expected unknowns and targets)", key));
+           fmt::format("unknown key '{}' in 'trim:' (expected unknowns, targets and hold)", key));
     }
   }
   const YAML::Node unknowns = node["unknowns"];
@@ -1549,6 +1550,36 @@ void Loader::load_trim(const YAML::Node& node, Model& model) {
     }
     section.targets.push_back(std::move(target));
   }
+  if (const YAML::Node holds = node["hold"]) {
+    if (!holds.IsMap() || holds.size() == 0) {
+      fail(holds,
+           "trim 'hold:' must be a non-empty map {component.port: value} of signal "
+           "outputs held at that value while the trim is solved");
+    }
+    check_map_keys(holds, "trim hold");
+    for (auto it = holds.begin(); it != holds.end(); ++it) {
+      const std::string text = it->first.Scalar();
+      TrimHold hold;
+      hold.name = prefix_ + text;
+      hold.location = where(it->first);
+      hold.source = resolve_output(hold.name, it->first, fmt::format("trim hold '{}'", text));
+      const bool signal_output = hold.source.source == OutputSource::kAcross &&
+                                 model.components[hold.source.component]
+                                         .component->declaration()
+                                         .ports[hold.source.index]
+                                         .direction == PortDirection::kOutput;
+      if (!signal_output) {
+        fail(it->first, fmt::format("trim hold '{}' must name a signal output (the port that "
+                                    "drives a signal, as a road's y)",
+                                    text));
+      }
+      if (!it->second.IsScalar())
+        fail(it->second, fmt::format("trim hold '{}' must be a value", text));
+      hold.value =
+          value_in_unit(value_source(it->second), fmt::format("trim hold '{}'", text), "1");
+      section.holds.push_back(std::move(hold));
+    }
+  }
   if (section.unknowns.size() != section.targets.size()) {
     std::vector<std::string> unknown_names, target_names;
     for (const TrimUnknown& unknown : section.unknowns) unknown_names.push_back(unknown.name);
@@ -1562,6 +1593,7 @@ void Loader::load_trim(const YAML::Node& node, Model& model) {
   if (model.trim.empty()) model.trim.location = where(node);
   for (TrimUnknown& unknown : section.unknowns) model.trim.unknowns.push_back(std::move(unknown));
   for (TrimTarget& target : section.targets) model.trim.targets.push_back(std::move(target));
+  for (TrimHold& hold : section.holds) model.trim.holds.push_back(std::move(hold));
 }
 
 TrimUnknown Loader::trim_unknown(const YAML::Node& entry, const Model& model) {

@@ -35,6 +35,8 @@ constexpr std::size_t kLargestDiagnosed = 3000;
 constexpr double kTrimDifference = 1e-7;
 // An observable target's row: central differences over this much of each unknown's nominal.
 constexpr double kObservableDifference = 1e-6;
+// Marks a held signal's own entry in its row (see RestProblem::build_pattern).
+constexpr std::int64_t kHeldDiagonal = -2;
 
 // A trim target as the solve reads it.
 struct Target {
@@ -44,8 +46,9 @@ struct Target {
 };
 
 // One KINSOL solve of the equations `rows` for the unknowns `free_vars` (the rest held at
-// `y`), with the trim's unknowns and targets added: at rest (y' = 0) for the static solve,
-// or one implicit Euler step y' = (y - y_previous) / h of the trimmed settle.
+// `y`), with the trim's unknowns and targets added and its held signals at their values:
+// at rest (y' = 0) for the static solve, or one implicit Euler step y' = (y - y_previous) / h
+// of the trimmed settle.
 class RestProblem {
  public:
   RestProblem(System& system, double t0, std::vector<int> free_vars, std::vector<int> rows,
@@ -71,6 +74,12 @@ class RestProblem {
           target.unknowns = system.component_unknowns(spec.source.component);
         }
         targets_.push_back(std::move(target));
+      }
+      held_.assign(n, false);
+      for (const TrimHold& hold : system.model().trim.holds) {
+        const int net = system.output_unknown(hold.source);
+        held_[net] = true;
+        held_values_.emplace_back(net, hold.value);
       }
     }
   }
@@ -107,6 +116,8 @@ class RestProblem {
   // The equations at the unknowns last unpacked; false if a component gave a non-finite value.
   bool evaluate(double* out) {
     if (!system_.residual(t0_, y_.data(), yp_.data(), residual_.data())) return false;
+    // A held signal's driver equation gives way to its value.
+    for (const auto& [net, value] : held_values_) residual_[net] = y_[net] - value;
     for (std::size_t k = 0; k < rows_.size(); ++k) out[k] = residual_[rows_[k]];
     for (std::size_t t = 0; t < targets_.size(); ++t)
       out[rows_.size() + t] = target_value(targets_[t]) - targets_[t].spec->value;
@@ -120,6 +131,7 @@ class RestProblem {
     values_.assign(row_indices_.size(), 0.0);
     for (std::size_t k = 0; k < source_.size(); ++k) {
       if (source_[k] >= 0) values_[k] = system_values_[source_[k]];
+      if (source_[k] == kHeldDiagonal) values_[k] = 1.0;
     }
     target_entries();
     trim_columns();
@@ -225,8 +237,10 @@ class RestProblem {
       for (auto entry = starts[var]; entry < starts[var + 1]; ++entry) {
         const int row = row_of_[indices[entry]];
         if (row < 0) continue;
+        const bool held_row = !held_.empty() && held_[indices[entry]];
+        if (held_row && indices[entry] != var) continue;
         row_indices_.push_back(row);
-        source_.push_back(entry);
+        source_.push_back(held_row ? kHeldDiagonal : entry);
       }
       for (std::size_t t = 0; t < targets_.size(); ++t) {
         const Target& target = targets_[t];
@@ -330,9 +344,12 @@ class RestProblem {
   std::vector<int> row_of_;
   std::vector<double> theta_, theta_nominal_;
   std::vector<Target> targets_;
+  std::vector<bool> held_;                           // per unknown: a signal the trim holds
+  std::vector<std::pair<int, double>> held_values_;  // its net and value
   int pattern_version_ = -1;
   std::vector<sunindextype> column_starts_, row_indices_;
-  std::vector<std::int64_t> source_;  // the system's entry behind each; -1: added here
+  // The system's entry behind each; -1: added here; kHeldDiagonal: a held signal's 1.
+  std::vector<std::int64_t> source_;
   std::vector<double> values_;
 };
 

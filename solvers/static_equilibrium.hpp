@@ -16,11 +16,12 @@
 // longer changes the velocities, the algebraic unknowns or the trim's values.
 //
 // With a trim, its unknowns join the solved ones and its targets the equations (target
-// value - wanted value = 0). A trim unknown acts on component parameters linearly (the
-// loader checked it); its Jacobian column is a forward difference of the residual over a
-// step of 1e-7 of its magnitude, the components it reaches being rebuilt with the moved
-// parameters. A target's row is exact for a state; for an observable it is a central
-// difference over the unknowns of its component.
+// value - wanted value = 0); a signal it holds has its driver's equation replaced by
+// signal - held value = 0 (the roads under a vehicle trimmed on level ground). A trim unknown acts
+// on component parameters linearly (the loader checked it); its Jacobian column is a forward
+// difference of the residual over a step of 1e-7 of its magnitude, the components it reaches being
+// rebuilt with the moved parameters. A target's row is exact for a state; for an observable it is a
+// central difference over the unknowns of its component.
 #pragma once
 
 #include <vector>

@@ -135,6 +135,31 @@ TEST(Trim, AnObservableTargetFindsTheMassThatLoadsTheSpringSo) {
   EXPECT_NEAR(run.column("s").front(), (-30.0 + 5.0) / 1000.0, 1e-11);
 }
 
+TEST(Trim, AHeldSignalIsAtItsHeldValueOnlyWhileTheTrimIsSolved) {
+  // A push of 10 N on the mass, held at 0 while trimming: the preload is trimmed for the
+  // mass alone (-m g), and the settle then finds the mass 10 N / k above where the trim
+  // put it. Without the hold the preload takes the push too.
+  const std::string push =
+      "  push: {type: translational.force}\n"
+      "  push_value: {type: signal.constant, value: 10}\n";
+  const auto netlist = [&](const std::string& hold) {
+    std::string text = hanging_mass(
+        ", preload: $f", "trim: {unknowns: [f], targets: {mass.x: 0 m}" + hold + "}\n", "settle");
+    text.insert(text.find("connections:\n"), push);
+    text.replace(text.find("[spring.b, mass.p]"), 18, "[spring.b, mass.p, push.p]");
+    text.insert(text.find("outputs:"), "  - [push_value.y, push.u]\n");
+    return text;
+  };
+  const auto held = testing::simulate_text(netlist(", hold: {push_value.y: 0}"));
+  EXPECT_NEAR(trimmed(held, "f"), -2.0 * kG, 1e-8 * 2.0 * kG);
+  // The settle's damping (1e5 N s/m on 1000 N/m: a 100 s time constant) leaves e^-10 of
+  // the way after its 1000 s.
+  EXPECT_NEAR(held.column("x").front(), 10.0 / 1000.0, 1e-6);
+  const auto pushed = testing::simulate_text(netlist(""));
+  EXPECT_NEAR(trimmed(pushed, "f"), -2.0 * kG + 10.0, 1e-8 * 2.0 * kG);
+  EXPECT_NEAR(pushed.column("x").front(), 0.0, 1e-9);
+}
+
 // The truck of models/truck/ on its Case 1 road, with the outputs the rest state is
 // judged by.
 Model truck_with_rest_outputs() {
@@ -280,6 +305,14 @@ TEST(TrimErrors, TargetsMustNameAStateOrObservableWithAValueInItsUnit) {
                {"trim.yaml:10:32: ", "'targets:' must be a non-empty map"});
   expect_parts(load_error(hanging_mass(", preload: $f", "trim: {unknown: [f]}\n", "settle")),
                {"trim.yaml:10:8: ", "unknown key 'unknown' in 'trim:'"});
+}
+
+TEST(TrimErrors, OnlySignalOutputsCanBeHeld) {
+  expect_parts(load_error(hanging_mass(", preload: $f",
+                                       "trim: {unknowns: [f], targets: {mass.x: 0 m}, "
+                                       "hold: {spring.a: 0}}\n",
+                                       "settle")),
+               {"trim.yaml:10:54: ", "trim hold 'spring.a' must name a signal output"});
 }
 
 TEST(TrimErrors, AnUnknownMustActLinearlyOnParametersOfTheEquations) {

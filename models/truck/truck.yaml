@@ -179,10 +179,20 @@ outputs:
 # The body level at rest (pitch and roll zero) and at the height where the dampers are at
 # mid-stroke on average: its CG as far below its start height as the tyres deflect on
 # average under the truck's weight (the body starts with every damper at mid-stroke on
-# undeflected tyres).
+# undeflected tyres). Trimmed on level ground: a road that starts with a wheel raised (a
+# sine's phase) moves the truck in the settle, not its spring seats.
 trim:
   unknowns: [level_a, level_b, level_c]
   targets:
     body.pitch: 0 rad
     body.roll: 0 rad
     body.Z: -($m_s + 8 * $m_us) * g_n / (8 * $k_us)
+  hold:
+    corner1.wheel.road.y: 0
+    corner2.wheel.road.y: 0
+    corner3.wheel.road.y: 0
+    corner4.wheel.road.y: 0
+    corner5.wheel.road.y: 0
+    corner6.wheel.road.y: 0
+    corner7.wheel.road.y: 0
+    corner8.wheel.road.y: 0
