@@ -2,6 +2,7 @@
 // interconnected circuit, closed links against the standalone truck, which motions drive
 // flow through a link, and the study's models on the calibrated input against the trends
 // of the paper's Table 3.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -137,9 +138,8 @@ TEST(Interconnected, CalibratedCase2GivesThePapersTrends) {
   // proposed HPIS has the lowest vertical acceleration of the interconnected trucks and
   // the HIS the highest (3.02 / 3.30 / 3.73), and the proposed HPIS a lower roll than the
   // HIS (0.27 / 0.40). Its roll below the HPIS's and its pitch at the standalone truck's,
-  // which the paper also has, held with the untrimmed start (preloads for a typed-in gas
-  // force, the truck dropped onto its tyres); since the truck is trimmed level on level
-  // ground they do not (docs/reproduction.md, Table 3).
+  // which the paper also has, need smaller links (next test); the 3 mm links keep the
+  // vertical ordering instead (docs/reproduction.md, Table 3).
   const std::size_t from = 400;  // 2 s at 5 ms
   struct Rms {
     double vertical, roll, pitch;
@@ -159,6 +159,23 @@ TEST(Interconnected, CalibratedCase2GivesThePapersTrends) {
   EXPECT_GT(his.vertical, standalone.vertical);
   EXPECT_LT(proposed.roll, his.roll);
   EXPECT_LT(proposed.pitch, his.pitch);
+}
+
+TEST(Interconnected, SmallerLinksGiveTheProposedHpisThePapersRollAndPitch) {
+  // models/studies/table3_link_diameter.yaml: with 2 mm links (3 mm in the models) the
+  // proposed HPIS has a lower roll than the HPIS, as in the paper, and no pitch penalty
+  // (within 1.2 times the standalone truck's), at the price of the HIS's vertical rank.
+  const std::size_t from = 400;  // 2 s at 5 ms
+  LoadOptions links;
+  for (int axle = 1; axle <= 4; ++axle) {
+    links.overrides.emplace_back(fmt::format("truck.link{}.interconnect_diameter", axle), "2 mm");
+  }
+  const auto standalone = testing::simulate_file("models/interconnected/standalone.yaml");
+  const auto hpis = testing::simulate_file("models/interconnected/hpis.yaml", links);
+  const auto proposed = testing::simulate_file("models/interconnected/proposed_hpis.yaml", links);
+  EXPECT_LT(rms(proposed.column("roll_acc"), from), rms(hpis.column("roll_acc"), from));
+  EXPECT_LT(rms(proposed.column("pitch_acc"), from),
+            1.2 * rms(standalone.column("pitch_acc"), from));
 }
 
 }  // namespace

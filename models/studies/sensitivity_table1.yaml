@@ -8,10 +8,12 @@ kind: sensitivity
 description: Quarter car with the proposed HPD; tyre damping, road, orifice and accumulator sizes.
 model: ../quarter_car/proposed_hpd.yaml
 parameters:
-  # Tyre damping: the paper's 6000 N s/m acts on the hub velocity here (see the docs).
+  # Tyre damping: the paper's 6000 N s/m, on the tyre's deflection rate (Eq. 19).
   c_us: 50 %
   # Road "class": the height of the random steps (the paper's +-0.1 m), both bounds at once.
   road_amplitude: {set: [road_min, road_max], change: 20 %}
+  # The steps' rise (chosen 20 ms: a 0.2 m contact patch at 10 m/s).
+  road_rise_time: {low: 10 ms, high: 40 ms}
   # Another realisation of the same random-step road.
   seed: {low: 2, high: 3}
   # Damper sizes the paper does not give (models/dampers/parameters.yaml).

@@ -15,9 +15,10 @@ parameters:
           truck.link3.interconnect_diameter, truck.link4.interconnect_diameter]
     low: 2 mm
     high: 4.24 mm
-  # Chrono's inertias are for a 10.8 t body: the high side scales them to the 16 t one.
-  truck.inertia_xx: {low: 4200 kg*m^2, high: 7760 kg*m^2}
-  truck.inertia_yy: {low: 34700 kg*m^2, high: 64240 kg*m^2}
+  # The loaded 16 t body's inertias (8090 and 76400 kg m^2, from a stated mass
+  # distribution): low, Chrono's unscaled 10.8 t body; high, 30 % above the model's.
+  truck.inertia_xx: {low: 5238 kg*m^2, high: 10500 kg*m^2}
+  truck.inertia_yy: {low: 43361 kg*m^2, high: 99300 kg*m^2}
   # Height of the CG above the suspension mounts (and the roll axis).
   truck.mount_height: {low: 0.4 m, high: 0.9 m}
   # The sine input of Eq. 61, whose amplitude and frequency the paper does not give.
