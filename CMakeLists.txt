@@ -34,58 +34,89 @@ find_package(SUNDIALS REQUIRED CONFIG COMPONENTS ida kinsol nvecserial sunmatrix
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 CONFIG REQUIRED)
 
 set(HPSIM_WARNINGS -Wall -Wextra)
 
-# The library: framework, solvers and the built-in components. Shared, so that
-# components register themselves when it loads (and so plugins share its registry).
-file(GLOB HPSIM_FRAMEWORK_SOURCES CONFIGURE_DEPENDS framework/*.cpp)
-file(GLOB HPSIM_SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
-file(GLOB_RECURSE HPSIM_COMPONENT_SOURCES CONFIGURE_DEPENDS components/*.cpp)
-add_library(hpsim_core SHARED ${HPSIM_FRAMEWORK_SOURCES} ${HPSIM_SOLVER_SOURCES}
-                              ${HPSIM_COMPONENT_SOURCES})
+# The library, one shared library per layer (docs/architecture.md). Each links only the
+# layers below it and is linked with --no-undefined, so code that reaches up or sideways
+# fails to link; tests/check_layers.py checks the same rule on the includes.
 include(GNUInstallDirs)
-set_target_properties(hpsim_core PROPERTIES OUTPUT_NAME hpsim EXPORT_NAME hpsim
-                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-target_include_directories(hpsim_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hpsim>)
-add_library(hpsim::hpsim ALIAS hpsim_core)
-target_compile_options(hpsim_core PRIVATE ${HPSIM_WARNINGS})
-target_link_libraries(hpsim_core
-  PUBLIC fmt::fmt Eigen3::Eigen
-  PRIVATE yaml-cpp ${CMAKE_DL_LIBS} SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
-          SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense SUNDIALS::sunlinsolklu
-          SUNDIALS::sunlinsoldense)
+set(HPSIM_LIBRARIES)
+function(hpsim_layer name)
+  cmake_parse_arguments(LAYER "" "" "DIRECTORIES;RECURSE;LAYERS;PUBLIC;PRIVATE" ${ARGN})
+  set(sources)
+  foreach(directory ${LAYER_DIRECTORIES})
+    file(GLOB found CONFIGURE_DEPENDS ${directory}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  foreach(directory ${LAYER_RECURSE})
+    file(GLOB_RECURSE found CONFIGURE_DEPENDS ${directory}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  add_library(hpsim_${name} SHARED ${sources})
+  set_target_properties(hpsim_${name} PROPERTIES EXPORT_NAME ${name}
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+                        INSTALL_RPATH "$ORIGIN")
+  target_include_directories(hpsim_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hpsim>)
+  target_compile_options(hpsim_${name} PRIVATE ${HPSIM_WARNINGS})
+  target_link_options(hpsim_${name} PRIVATE "LINKER:--no-undefined")
+  list(TRANSFORM LAYER_LAYERS PREPEND hpsim_)
+  target_link_libraries(hpsim_${name} PUBLIC ${LAYER_LAYERS} ${LAYER_PUBLIC}
+                                      PRIVATE ${LAYER_PRIVATE})
+  set(HPSIM_LIBRARIES ${HPSIM_LIBRARIES} hpsim_${name} PARENT_SCOPE)
+endfunction()
 
+set(HPSIM_SUNDIALS SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
+    SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense SUNDIALS::sunlinsolklu
+    SUNDIALS::sunlinsoldense)
+hpsim_layer(core DIRECTORIES framework/core PUBLIC fmt::fmt Eigen3::Eigen
+            PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+hpsim_layer(numerics DIRECTORIES framework/numerics LAYERS core)
+hpsim_layer(netlist DIRECTORIES framework/netlist LAYERS core PRIVATE yaml-cpp)
+hpsim_layer(assembly DIRECTORIES framework/assembly LAYERS core)
+hpsim_layer(io DIRECTORIES framework/io LAYERS core numerics PRIVATE yaml-cpp)
+hpsim_layer(analysis DIRECTORIES framework/analysis LAYERS core io)
+hpsim_layer(components RECURSE components LAYERS core numerics io)
+hpsim_layer(solvers DIRECTORIES solvers LAYERS core numerics assembly PRIVATE ${HPSIM_SUNDIALS})
+hpsim_layer(study DIRECTORIES study LAYERS core numerics netlist assembly io analysis solvers
+            PRIVATE yaml-cpp)
 find_package(MPI COMPONENTS CXX QUIET)
-add_executable(hpsim_cli cli/main.cpp cli/batch.cpp)
 if(MPI_CXX_FOUND)
   # `mpirun -np N hpsim batch ...` spreads a study's cases over the ranks.
-  target_link_libraries(hpsim_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(hpsim_cli PRIVATE HPSIM_WITH_MPI)
+  target_link_libraries(hpsim_study PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(hpsim_study PRIVATE HPSIM_WITH_MPI)
 endif()
+
+# All of it: what the CLI, the tests and an out-of-tree project link. The components
+# register themselves when their library loads, and nothing names one of their symbols,
+# so the linker must keep every layer it is given.
+add_library(hpsim INTERFACE)
+set_target_properties(hpsim PROPERTIES EXPORT_NAME hpsim)
+target_link_libraries(hpsim INTERFACE ${HPSIM_LIBRARIES})
+target_link_options(hpsim INTERFACE "LINKER:--no-as-needed")
+add_library(hpsim::hpsim ALIAS hpsim)
+
+add_executable(hpsim_cli cli/main.cpp)
 target_compile_definitions(hpsim_cli PRIVATE
   HPSIM_PLOT_SCRIPT_BUILD="${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py")
 set_target_properties(hpsim_cli PROPERTIES OUTPUT_NAME hpsim
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_options(hpsim_cli PRIVATE ${HPSIM_WARNINGS})
-target_link_libraries(hpsim_cli PRIVATE hpsim_core)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(hpsim_cli PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(hpsim_cli PRIVATE hpsim CLI11::CLI11)
 
 # Installation: the library, its public headers, the CLI and a CMake package, so an
 # out-of-tree project does find_package(hpsim) and links hpsim::hpsim.
 include(CMakePackageConfigHelpers)
-install(TARGETS hpsim_core EXPORT hpsimTargets
+install(TARGETS ${HPSIM_LIBRARIES} hpsim EXPORT hpsimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hpsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES tools/hpsim_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hpsim)
-install(DIRECTORY framework solvers components DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
+install(DIRECTORY framework solvers components study DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
         FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT hpsimTargets NAMESPACE hpsim::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)

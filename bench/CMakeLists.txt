@@ -6,8 +6,8 @@ set_target_properties(bench_volume_chain PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 target_compile_options(bench_volume_chain PRIVATE ${HPSIM_WARNINGS})
 # The hand-coded half talks to SUNDIALS directly, so it links the same modules
-# hpsim_core uses privately.
+# hpsim_solvers uses privately.
 target_link_libraries(bench_volume_chain PRIVATE
-  hpsim_core fmt::fmt
+  hpsim fmt::fmt
   SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

@@ -53,11 +53,11 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/domain.hpp"
-#include "framework/model.hpp"
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/domain.hpp"
+#include "framework/core/model.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/serial_vector.hpp"
 #include "solvers/simulator.hpp"
 

@@ -13,20 +13,21 @@
 #include <optional>
 #include <string_view>
 
-#include "cli/batch.hpp"
-#include "framework/csv_table.hpp"
-#include "framework/damper_loop.hpp"
-#include "framework/describe.hpp"
-#include "framework/metrics.hpp"
-#include "framework/netlist.hpp"
-#include "framework/plugin.hpp"
-#include "framework/recorder.hpp"
-#include "framework/state_space.hpp"
-#include "framework/system.hpp"
-#include "framework/units.hpp"
-#include "solvers/identify.hpp"
+#include "framework/analysis/damper_loop.hpp"
+#include "framework/analysis/metrics.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/describe.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/units.hpp"
+#include "framework/io/csv_table.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/netlist/netlist.hpp"
+#include "framework/numerics/identify.hpp"
+#include "framework/numerics/state_space.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
+#include "study/batch.hpp"
 
 namespace {
 
@@ -73,7 +74,7 @@ CLI::Option* add_whole_number_option(CLI::App* command, const std::string& flags
 }
 
 // --shard k/N: whole numbers with 1 <= k <= N.
-void parse_shard(const std::string& text, hpsim::cli::BatchOptions& options) {
+void parse_shard(const std::string& text, hpsim::BatchOptions& options) {
   const std::string_view whole(text);
   const std::size_t slash = whole.find('/');
   // 0 for a part that is no whole number: refused below like any k < 1.
@@ -542,7 +543,7 @@ int main(int argc, char** argv) {
   loop->add_option("--velocity", velocity_column, "velocity column (velocity)");
   loop->add_option("--force", force_column, "force column (force)");
 
-  hpsim::cli::BatchOptions batch_options;
+  hpsim::BatchOptions batch_options;
   std::string shard;
   CLI::App* batch =
       app.add_subcommand("batch", "run a study's cases in parallel, write its summary");
@@ -665,12 +666,12 @@ int main(int argc, char** argv) {
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
       if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
-      return hpsim::cli::run_batch(batch_options);
+      return hpsim::run_batch(batch_options);
     }
     if (linearize->parsed())
       return command_linearize(model_path, make_options(settings, ""), linearize_options);
     if (identify->parsed()) return command_identify(identify_options);
-    if (merge->parsed()) return hpsim::cli::run_merge(merge_study, merge_directories, merge_output);
+    if (merge->parsed()) return hpsim::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,
                           force_column);

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/state_space.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/numerics/state_space.hpp"
 
 namespace hpsim {
 

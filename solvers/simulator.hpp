@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "framework/interruption.hpp"
-#include "framework/model.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/core/model.hpp"
+#include "framework/core/output_sink.hpp"
 
 namespace hpsim {
 
@@ -72,13 +73,6 @@ class RunMonitor {
   // A physical range left for the first time (under on_violation: warn), or a start state
   // resting at a range's limit after `start: settle`.
   virtual void warning(const std::string& message) = 0;
-};
-
-// Receives the outputs at each output time.
-class OutputSink {
- public:
-  virtual ~OutputSink() = default;
-  virtual void record(double t, std::span<const double> values) = 0;
 };
 
 // The integration failed; what() holds the time, IDA's error, the variables and

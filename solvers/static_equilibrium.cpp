@@ -17,8 +17,8 @@
 #include <optional>
 #include <set>
 
-#include "framework/interruption.hpp"
-#include "framework/trim.hpp"
+#include "framework/assembly/trim.hpp"
+#include "framework/core/interruption.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/serial_vector.hpp"
 #include "solvers/simulator.hpp"

@@ -26,7 +26,7 @@
 
 #include <vector>
 
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
 
 namespace hpsim {
 

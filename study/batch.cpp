@@ -1,4 +1,4 @@
-#include "cli/batch.hpp"
+#include "study/batch.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -13,16 +13,16 @@
 #include <thread>
 #include <vector>
 
-#include "framework/interruption.hpp"
-#include "framework/output_file.hpp"
-#include "framework/study.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/io/output_file.hpp"
 #include "solvers/simulator.hpp"
+#include "study/study.hpp"
 
 #ifdef HPSIM_WITH_MPI
 #include <mpi.h>
 #endif
 
-namespace hpsim::cli {
+namespace hpsim {
 
 namespace {
 
@@ -241,4 +241,4 @@ int run_merge(const std::string& study_path, const std::vector<std::string>& dir
   return missing == 0 ? 0 : 1;
 }
 
-}  // namespace hpsim::cli
+}  // namespace hpsim

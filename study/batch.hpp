@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace hpsim::cli {
+namespace hpsim {
 
 struct BatchOptions {
   std::string study;
@@ -24,4 +24,4 @@ int run_batch(const BatchOptions& options);
 int run_merge(const std::string& study, const std::vector<std::string>& directories,
               const std::string& output_directory);
 
-}  // namespace hpsim::cli
+}  // namespace hpsim

@@ -13,11 +13,11 @@
 #include <set>
 #include <stdexcept>
 
-#include "framework/expression.hpp"
-#include "framework/metrics.hpp"
-#include "framework/netlist.hpp"
-#include "framework/study_detail.hpp"
-#include "framework/units.hpp"
+#include "framework/analysis/metrics.hpp"
+#include "framework/core/expression.hpp"
+#include "framework/core/units.hpp"
+#include "framework/netlist/netlist.hpp"
+#include "study/study_detail.hpp"
 
 namespace hpsim::study_detail {
 

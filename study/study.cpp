@@ -1,4 +1,4 @@
-#include "framework/study.hpp"
+#include "study/study.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -16,18 +16,18 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "framework/comfort.hpp"
-#include "framework/damper_loop.hpp"
-#include "framework/interruption.hpp"
-#include "framework/metrics.hpp"
-#include "framework/netlist.hpp"
-#include "framework/output_file.hpp"
-#include "framework/recorder.hpp"
-#include "framework/study_detail.hpp"
-#include "framework/system.hpp"
-#include "framework/units.hpp"
-#include "framework/yaml_text.hpp"
+#include "framework/analysis/comfort.hpp"
+#include "framework/analysis/damper_loop.hpp"
+#include "framework/analysis/metrics.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/core/units.hpp"
+#include "framework/core/yaml_text.hpp"
+#include "framework/io/output_file.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
+#include "study/study_detail.hpp"
 
 namespace hpsim {
 

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/model.hpp"
+#include "framework/core/model.hpp"
 
 namespace hpsim {
 

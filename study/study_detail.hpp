@@ -1,5 +1,5 @@
-// What the two kinds of study share, between framework/study.cpp (comparisons, and the
-// study file's common parts) and framework/sensitivity.cpp. Internal to the library (it
+// What the two kinds of study share, between study/study.cpp (comparisons, and the
+// study file's common parts) and study/sensitivity.cpp. Internal to the library (it
 // exposes yaml-cpp).
 #pragma once
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "framework/study.hpp"
+#include "framework/core/model.hpp"
+#include "study/study.hpp"
 
 namespace hpsim::study_detail {
 

@@ -21,7 +21,7 @@ target_compile_definitions(hpsim_tests PRIVATE
   HPSIM_DUPLICATE_PLUGIN="$<TARGET_FILE:hpsim_test_duplicate_plugin>"
   HPSIM_UNMARKED_PLUGIN="$<TARGET_FILE:hpsim_test_unmarked_plugin>"
   HPSIM_WRONG_ABI_PLUGIN="$<TARGET_FILE:hpsim_test_wrong_abi_plugin>")
-target_link_libraries(hpsim_tests PRIVATE hpsim_core yaml-cpp SUNDIALS::nvecserial GTest::gtest
+target_link_libraries(hpsim_tests PRIVATE hpsim yaml-cpp SUNDIALS::nvecserial GTest::gtest
                                           GTest::gtest_main)
 add_dependencies(hpsim_tests hpsim_cli)
 gtest_discover_tests(hpsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
@@ -56,3 +56,9 @@ add_test(NAME Batch.RobustOutputsOptionsAndStudies
 set_tests_properties(Batch.RobustOutputsOptionsAndStudies PROPERTIES TIMEOUT 600)
 add_test(NAME Plot.EveryKindAndItsErrors
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_hpsim_plot.sh ${CMAKE_SOURCE_DIR}/tools/hpsim_plot.py)
+# The layering rule of docs/architecture.md, on the includes and on the CMake targets, and
+# the checker's own test: it must name each fault planted in a copy of the tree.
+add_test(NAME Layers.EveryIncludePointsDownOrWithinItsLayer
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME Layers.TheCheckNamesEveryBackEdge
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_catches_back_edges.sh ${CMAKE_SOURCE_DIR})

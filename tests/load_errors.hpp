@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
+#include "framework/netlist/netlist.hpp"
 
 namespace hpsim::testing {
 

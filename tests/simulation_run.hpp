@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/registry.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/registry.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim::testing {

@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/state_space.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/numerics/state_space.hpp"
 #include "tests/cli_harness.hpp"
 
 namespace {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/comfort.hpp"
-#include "framework/study.hpp"
+#include "framework/analysis/comfort.hpp"
+#include "study/study.hpp"
 #include "tests/simulation_run.hpp"
 
 namespace hpsim {

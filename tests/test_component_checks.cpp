@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "tests/load_errors.hpp"
 #include "tests/simulation_run.hpp"
 

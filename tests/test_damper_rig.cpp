@@ -8,11 +8,11 @@
 #include <complex>
 #include <numbers>
 
-#include "framework/damper_loop.hpp"
-#include "framework/fluid.hpp"
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
+#include "framework/analysis/damper_loop.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/fluid.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 #include "tests/simulation_run.hpp"
 
@@ -85,7 +85,7 @@ constexpr double kVolumeCompression = 50e-6 + kPistonArea * 0.1;
 constexpr double kChamberPressure = 7e6, kCrackingPressure = 0.5e6;
 
 // The effective bulk modulus E(p) and density ratio rho(p)/rho0 of the default fluid
-// (framework/fluid.hpp; the air is isothermal, n = 1).
+// (framework/core/fluid.hpp; the air is isothermal, n = 1).
 struct Oil {
   double bulk_modulus, density_ratio;
 };

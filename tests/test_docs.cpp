@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "framework/describe.hpp"
-#include "framework/netlist.hpp"
+#include "framework/core/describe.hpp"
+#include "framework/netlist/netlist.hpp"
 
 namespace hpsim {
 namespace {

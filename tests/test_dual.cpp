@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/dual.hpp"
+#include "framework/core/dual.hpp"
 
 namespace plugin_style {
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include "framework/expression.hpp"
+#include "framework/core/expression.hpp"
 
 namespace hpsim {
 namespace {

@@ -1,10 +1,10 @@
 // When integration fails, the error says when, what IDA reported, and who is to blame.
 #include <gtest/gtest.h>
 
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/registry.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/registry.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 #include "tests/simulation_run.hpp"
 

@@ -9,11 +9,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "framework/expression.hpp"
-#include "framework/netlist.hpp"
-#include "framework/study.hpp"
-#include "framework/system.hpp"
-#include "framework/units.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/expression.hpp"
+#include "framework/core/units.hpp"
+#include "framework/netlist/netlist.hpp"
+#include "study/study.hpp"
 #include "tests/fuzz/exercise_netlist.hpp"
 
 namespace hpsim {

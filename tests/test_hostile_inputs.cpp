@@ -18,8 +18,8 @@
 #include <thread>
 #include <vector>
 
-#include "framework/interruption.hpp"
-#include "framework/netlist.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "framework/describe.hpp"
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
-#include "framework/testing.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/describe.hpp"
+#include "framework/core/testing.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 #include "tests/load_errors.hpp"
 #include "tests/simulation_run.hpp"

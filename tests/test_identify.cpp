@@ -17,7 +17,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-#include "solvers/identify.hpp"
+#include "framework/numerics/identify.hpp"
 
 namespace hpsim {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
-#include "framework/registry.hpp"
-#include "framework/system.hpp"
-#include "framework/testing.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/registry.hpp"
+#include "framework/core/testing.hpp"
+#include "framework/netlist/netlist.hpp"
 
 namespace hpsim {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
+#include "framework/netlist/netlist.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/assembly/system.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim {

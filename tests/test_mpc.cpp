@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <numbers>
 
-#include "framework/state_space.hpp"
-#include "solvers/qp.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/numerics/qp.hpp"
+#include "framework/numerics/state_space.hpp"
 #include "tests/simulation_run.hpp"
 
 namespace hpsim {

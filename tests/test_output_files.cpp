@@ -19,9 +19,10 @@
 #include <functional>
 #include <sstream>
 
-#include "framework/recorder.hpp"
-#include "framework/state_space.hpp"
-#include "framework/study.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/numerics/state_space.hpp"
+#include "study/study.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {

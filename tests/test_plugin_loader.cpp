@@ -8,9 +8,9 @@
 #include <fstream>
 #include <thread>
 
-#include "framework/plugin.hpp"
-#include "framework/registry.hpp"
-#include "framework/study.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/registry.hpp"
+#include "study/study.hpp"
 
 namespace hpsim {
 namespace {

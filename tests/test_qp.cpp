@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/qp.hpp"
+#include "framework/numerics/qp.hpp"
 
 namespace {
 

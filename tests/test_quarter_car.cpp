@@ -6,11 +6,11 @@
 #include <complex>
 #include <numbers>
 
-#include "framework/fluid.hpp"
-#include "framework/metrics.hpp"
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
+#include "framework/analysis/metrics.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/fluid.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "tests/simulation_run.hpp"

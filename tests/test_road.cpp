@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "components/vehicle/road_profile.hpp"
-#include "framework/netlist.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "tests/simulation_run.hpp"
 
 namespace hpsim {

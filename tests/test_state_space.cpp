@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "framework/netlist.hpp"
-#include "framework/state_space.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/netlist/netlist.hpp"
+#include "framework/numerics/state_space.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
 

@@ -13,9 +13,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "framework/interruption.hpp"
-#include "framework/model.hpp"
-#include "framework/study.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/core/model.hpp"
+#include "study/study.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {

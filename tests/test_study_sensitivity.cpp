@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "framework/study.hpp"
+#include "framework/core/model.hpp"
+#include "study/study.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {

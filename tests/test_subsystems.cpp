@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 
 namespace hpsim {

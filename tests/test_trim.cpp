@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 #include "solvers/static_equilibrium.hpp"
 #include "tests/cli_harness.hpp"

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "framework/testing.hpp"
+#include "framework/core/testing.hpp"
 
 namespace hpsim {
 namespace {

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <string>
 
-#include "framework/units.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "framework/netlist.hpp"
+#include "framework/netlist/netlist.hpp"
 
 namespace hpsim::testing {
 

@@ -318,7 +318,7 @@ def plot_loop(args):
     save_figure(figure, args.output, args.title or f"Damper loops ({span})")
 
 
-# The columns of a sensitivity study's summary.csv (framework/sensitivity.cpp).
+# The columns of a sensitivity study's summary.csv (study/sensitivity.cpp).
 SENSITIVITY_COLUMNS = ["metric", "unit", "parameter", "nominal", "low", "high", "baseline",
                        "value_low", "value_high", "change_low", "change_high", "change_low_pct",
                        "change_high_pct", "swing", "swing_pct"]

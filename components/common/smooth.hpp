@@ -2,7 +2,7 @@
 // smooth enough and IDA needs no event.
 #pragma once
 
-#include "framework/dual.hpp"
+#include "framework/core/dual.hpp"
 
 namespace hpsim {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/component.hpp"
+#include "framework/core/component.hpp"
 
 namespace hpsim {
 

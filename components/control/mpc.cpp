@@ -5,10 +5,11 @@
 #include <cmath>
 #include <optional>
 
-#include "framework/model.hpp"
-#include "framework/registry.hpp"
-#include "framework/state_space.hpp"
-#include "solvers/qp.hpp"
+#include "framework/core/model.hpp"
+#include "framework/core/registry.hpp"
+#include "framework/io/state_space_file.hpp"
+#include "framework/numerics/qp.hpp"
+#include "framework/numerics/state_space.hpp"
 
 namespace hpsim {
 

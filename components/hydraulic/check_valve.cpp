@@ -4,7 +4,7 @@
 
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -3,7 +3,7 @@
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/mechanical/tension.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

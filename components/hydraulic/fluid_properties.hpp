@@ -22,9 +22,9 @@
 
 #include <string>
 
-#include "framework/component.hpp"
-#include "framework/dual.hpp"
-#include "framework/fluid.hpp"
+#include "framework/core/component.hpp"
+#include "framework/core/dual.hpp"
+#include "framework/core/fluid.hpp"
 
 namespace hpsim {
 

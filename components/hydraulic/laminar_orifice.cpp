@@ -1,4 +1,4 @@
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,7 +1,7 @@
 #include <numbers>
 
 #include "components/hydraulic/fluid_properties.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,7 +1,7 @@
 // The turbulent orifice law with a laminar core, shared by flow restrictions.
 #pragma once
 
-#include "framework/dual.hpp"
+#include "framework/core/dual.hpp"
 
 namespace hpsim {
 

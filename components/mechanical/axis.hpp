@@ -2,7 +2,7 @@
 // effort source) on a translational or a rotational axis, with their own names and units.
 #pragma once
 
-#include "framework/domain.hpp"
+#include "framework/core/domain.hpp"
 
 namespace hpsim {
 

@@ -1,6 +1,6 @@
 #include "components/mechanical/axis.hpp"
 #include "components/mechanical/tension.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,5 +1,5 @@
 #include "components/mechanical/axis.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,7 +1,7 @@
 // Stamping of an internal force between two flanges, shared by springs and dampers.
 #pragma once
 
-#include "framework/component.hpp"
+#include "framework/core/component.hpp"
 
 namespace hpsim {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,6 +1,6 @@
 #include <numbers>
 
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

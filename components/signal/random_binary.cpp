@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "components/common/random.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

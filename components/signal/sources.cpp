@@ -1,7 +1,7 @@
 #include <memory>
 
 #include "components/common/waveform.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

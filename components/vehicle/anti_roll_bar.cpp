@@ -1,5 +1,5 @@
 #include "components/mechanical/tension.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

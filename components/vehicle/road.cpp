@@ -5,7 +5,7 @@
 
 #include "components/common/random.hpp"
 #include "components/vehicle/road_profile.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -1,5 +1,5 @@
 #include "components/vehicle/vertical_contact.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

@@ -20,7 +20,7 @@
 #include <algorithm>
 #include <span>
 
-#include "framework/component.hpp"
+#include "framework/core/component.hpp"
 
 namespace hpsim {
 

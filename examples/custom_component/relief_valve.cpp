@@ -6,8 +6,8 @@
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
-#include "framework/plugin.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/registry.hpp"
 
 namespace relief {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "framework/netlist.hpp"
-#include "framework/recorder.hpp"
-#include "framework/system.hpp"
-#include "framework/testing.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/testing.hpp"
+#include "framework/io/recorder.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
 
 namespace {

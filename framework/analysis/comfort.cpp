@@ -1,4 +1,4 @@
-#include "framework/comfort.hpp"
+#include "framework/analysis/comfort.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "framework/damper_loop.hpp"
+#include "framework/analysis/damper_loop.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "framework/metrics.hpp"
+#include "framework/analysis/metrics.hpp"
 
 #include <fmt/format.h>
 

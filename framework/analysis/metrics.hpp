@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "solvers/simulator.hpp"
+#include "framework/core/model.hpp"
+#include "framework/core/output_sink.hpp"
 
 namespace hpsim {
 

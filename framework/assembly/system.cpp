@@ -1,4 +1,4 @@
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
 
 #include <fmt/format.h>
 
@@ -11,8 +11,8 @@
 #include <random>
 #include <unordered_map>
 
-#include "framework/interruption.hpp"
-#include "framework/local_jacobian.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/core/local_jacobian.hpp"
 
 namespace hpsim {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/model.hpp"
+#include "framework/core/model.hpp"
 
 namespace hpsim {
 
@@ -160,7 +160,7 @@ class System {
   const std::vector<int>& damped_velocities() const { return damped_; }
 
   // Puts `component` in the place of component `index`: the same type rebuilt with other
-  // parameter values (by a trim, framework/trim.hpp), so with the same interface.
+  // parameter values (by a trim, framework/assembly/trim.hpp), so with the same interface.
   void replace_component(int index, std::unique_ptr<Component> component);
   // The global unknowns of component `index` (its ports' nets, then its variables) and the
   // rows of its equations.

@@ -1,4 +1,4 @@
-#include "framework/trim.hpp"
+#include "framework/assembly/trim.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

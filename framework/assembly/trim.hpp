@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/model.hpp"
 
 namespace hpsim {
 

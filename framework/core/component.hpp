@@ -24,9 +24,9 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/domain.hpp"
-#include "framework/dual.hpp"
-#include "framework/fluid.hpp"
+#include "framework/core/domain.hpp"
+#include "framework/core/dual.hpp"
+#include "framework/core/fluid.hpp"
 
 namespace hpsim {
 
@@ -181,7 +181,7 @@ struct SamplePeriod {
 struct Declaration {
   std::vector<ParameterSpec> parameters;
   // The value each parameter took (given or its default), in `parameters` order: what a
-  // component is rebuilt from when a trim changes one of them (framework/trim.hpp).
+  // component is rebuilt from when a trim changes one of them (framework/assembly/trim.hpp).
   std::vector<ParameterValue> parameter_values;
   std::vector<PortSpec> ports;
   std::vector<VariableSpec> variables;

@@ -1,4 +1,4 @@
-#include "framework/describe.hpp"
+#include "framework/core/describe.hpp"
 
 #include <fmt/format.h>
 

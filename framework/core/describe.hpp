@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

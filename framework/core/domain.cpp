@@ -1,4 +1,4 @@
-#include "framework/domain.hpp"
+#include "framework/core/domain.hpp"
 
 #include <array>
 

@@ -1,4 +1,4 @@
-#include "framework/expression.hpp"
+#include "framework/core/expression.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "framework/units.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 

@@ -1,4 +1,4 @@
-#include "framework/fluid.hpp"
+#include "framework/core/fluid.hpp"
 
 #include <array>
 

@@ -1,4 +1,4 @@
-#include "framework/interruption.hpp"
+#include "framework/core/interruption.hpp"
 
 #include <fmt/format.h>
 

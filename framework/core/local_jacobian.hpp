@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/component.hpp"
+#include "framework/core/component.hpp"
 
 namespace hpsim {
 

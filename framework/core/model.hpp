@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "framework/component.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/component.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

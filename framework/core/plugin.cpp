@@ -1,4 +1,4 @@
-#include "framework/plugin.hpp"
+#include "framework/core/plugin.hpp"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
@@ -7,7 +7,7 @@
 #include <map>
 #include <mutex>
 
-#include "framework/registry.hpp"
+#include "framework/core/registry.hpp"
 
 namespace hpsim {
 

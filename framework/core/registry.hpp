@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/component.hpp"
+#include "framework/core/component.hpp"
 
 namespace hpsim {
 

@@ -1,4 +1,4 @@
-#include "framework/testing.hpp"
+#include "framework/core/testing.hpp"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "framework/local_jacobian.hpp"
-#include "framework/units.hpp"
+#include "framework/core/local_jacobian.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 

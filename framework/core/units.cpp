@@ -1,10 +1,10 @@
-#include "framework/units.hpp"
+#include "framework/core/units.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <numbers>
 
-#include "framework/expression.hpp"
+#include "framework/core/expression.hpp"
 
 namespace hpsim {
 namespace {

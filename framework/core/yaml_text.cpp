@@ -1,4 +1,4 @@
-#include "framework/yaml_text.hpp"
+#include "framework/core/yaml_text.hpp"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -11,8 +11,8 @@
 #include <set>
 #include <streambuf>
 
-#include "framework/interruption.hpp"
-#include "framework/model.hpp"
+#include "framework/core/interruption.hpp"
+#include "framework/core/model.hpp"
 
 namespace hpsim {
 
@@ -60,7 +60,6 @@ struct KeyCheck {
     }
   }
 };
-
 
 constexpr std::size_t kPieceBytes = std::size_t{1} << 16;
 

@@ -1,4 +1,4 @@
-#include "framework/csv_table.hpp"
+#include "framework/io/csv_table.hpp"
 
 #include <fmt/format.h>
 

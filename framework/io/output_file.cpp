@@ -1,4 +1,4 @@
-#include "framework/output_file.hpp"
+#include "framework/io/output_file.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>

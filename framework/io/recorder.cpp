@@ -1,4 +1,4 @@
-#include "framework/recorder.hpp"
+#include "framework/io/recorder.hpp"
 
 #include <fmt/compile.h>
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 // Writes a model's outputs to CSV, atomically: rows go to a temporary file that is
 // renamed over the target only when the run completes, so a failed or interrupted
-// run leaves no partial result (framework/output_file.hpp).
+// run leaves no partial result (framework/io/output_file.hpp).
 //
 // OUT.csv: header "time,<output names...>", one row per output time, values in SI.
 // OUT.units.csv: "name,unit" for time and every output (the units sidecar). Not written
@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "framework/output_file.hpp"
-#include "solvers/simulator.hpp"
+#include "framework/core/model.hpp"
+#include "framework/core/output_sink.hpp"
+#include "framework/io/output_file.hpp"
 
 namespace hpsim {
 

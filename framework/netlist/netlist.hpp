@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "framework/model.hpp"
-#include "framework/units.hpp"
+#include "framework/core/model.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 

@@ -1,4 +1,4 @@
-#include "solvers/identify.hpp"
+#include "framework/numerics/identify.hpp"
 
 #include <algorithm>
 #include <cmath>

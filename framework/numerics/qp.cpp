@@ -1,6 +1,6 @@
 // Goldfarb-Idnani dual active-set QP solver; see qp.hpp for the problem, the method and the
 // optimality conditions.
-#include "solvers/qp.hpp"
+#include "framework/numerics/qp.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -1,23 +1,12 @@
-// A linear state-space model and its file, the link between the tools that make one
-// (`hpsim linearize`, `hpsim identify`) and the components that use one (control.mpc).
+// A linear state-space model, the link between the tools that make one (`hpsim linearize`,
+// `hpsim identify`) and the components that use one (control.mpc). Its file format is
+// framework/io/state_space_file.hpp.
 //
 //   continuous:  dx/dt = A x + B u,            y = C x + D u
 //   discrete:    x(k+1) = A x(k) + B u(k) + K e(k),  y(k) = C x(k) + D u(k) + e(k)
 //
 // K is the innovations-form observer gain of an identified model (paper Eqs. 53-54); it
-// is zero for a linearization. The file is YAML:
-//
-//   kind: discrete            # or continuous
-//   sample_time: 0.01         # [s], discrete only
-//   states: [x1, x2]          # names (optional)
-//   inputs: [u]
-//   outputs: [y]
-//   A: [[0.9, 0.1], [0, 0.8]] # rows
-//   B: [[0], [1]]
-//   C: [[1, 0]]
-//   D: [[0]]
-//   K: [[0.1], [0.2]]         # optional
-//   fit_percent: 94.5         # optional: how well an identified model fits its data
+// is zero for a linearization.
 #pragma once
 
 #include <Eigen/Dense>
@@ -43,9 +32,5 @@ struct StateSpaceModel {
 
 // Zero-order-hold discretization: A_d = exp(A T), B_d = int_0^T exp(A s) ds B.
 StateSpaceModel discretize(const StateSpaceModel& continuous, double sample_time);
-
-void write_state_space(const StateSpaceModel& model, const std::string& path);
-// Throws ModelError located at the offending key (file:line:column).
-StateSpaceModel read_state_space(const std::string& path);
 
 }  // namespace hpsim

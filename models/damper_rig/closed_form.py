@@ -2,7 +2,7 @@
 
 Read by hysteresis_estimate.py and locking_sweep.py. The damper data come from
 models/dampers/parameters.yaml, the quarter car's from models/quarter_car/parameters.yaml,
-and the fluid is hpsim's default (framework/fluid.hpp).
+and the fluid is hpsim's default (framework/core/fluid.hpp).
 
 Small-signal network of a damper about its start state (all pressures p0), with the
 extension z as input (v = dz/dt):
@@ -25,7 +25,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 MODELS = os.path.dirname(HERE)
 
-# hpsim's default fluid (framework/fluid.hpp)
+# hpsim's default fluid (framework/core/fluid.hpp)
 BULK_MODULUS = 1.5e9
 AIR_FRACTION = 0.005
 AIR_INDEX = 1.0

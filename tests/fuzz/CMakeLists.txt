@@ -3,7 +3,7 @@
 set(HPSIM_FUZZ_SMOKE_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest")
 foreach(target units expression netlist study)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE hpsim_core)
+  target_link_libraries(fuzz_${target} PRIVATE hpsim)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${target} PRIVATE HPSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

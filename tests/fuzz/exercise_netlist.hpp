@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "framework/netlist.hpp"
-#include "framework/system.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/netlist/netlist.hpp"
 
 namespace hpsim::fuzz {
 

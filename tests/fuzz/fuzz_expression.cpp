@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "framework/expression.hpp"
-#include "framework/units.hpp"
+#include "framework/core/expression.hpp"
+#include "framework/core/units.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "framework/expression.hpp"
-#include "framework/netlist.hpp"
-#include "framework/plugin.hpp"
-#include "framework/system.hpp"
-#include "framework/units.hpp"
+#include "framework/assembly/system.hpp"
+#include "framework/core/expression.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/units.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "tests/fuzz/exercise_netlist.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

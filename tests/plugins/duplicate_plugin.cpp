@@ -1,6 +1,6 @@
 // A plugin that registers a type hpsim already has.
-#include "framework/plugin.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/registry.hpp"
 
 namespace plugintest {
 

@@ -1,6 +1,6 @@
 // A well-formed plugin: one signal gain, registered the built-in way.
-#include "framework/plugin.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/registry.hpp"
 
 namespace plugintest {
 

@@ -3,8 +3,8 @@
 #include <new>
 #include <stdexcept>
 
-#include "framework/plugin.hpp"
-#include "framework/registry.hpp"
+#include "framework/core/plugin.hpp"
+#include "framework/core/registry.hpp"
 
 namespace plugintest {
 
