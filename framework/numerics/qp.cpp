@@ -1,5 +1,8 @@
 // Goldfarb-Idnani dual active-set QP solver; see qp.hpp for the problem, the method and the
-// optimality conditions.
+// optimality conditions. One file of about 700 lines on purpose: the input checks (their
+// messages name the caller and the offending entry) and the iteration share the problem's
+// dimensions and settings, and the iteration's state (active set, the J and R factors,
+// their Givens updates) is one object that splitting would only expose.
 #include "framework/numerics/qp.hpp"
 
 #include <algorithm>
