@@ -9,7 +9,7 @@
 # REPEATS (default 21) sets how many runs each median is taken over.
 set -euo pipefail
 
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$(readlink -f "$0")")/.." && pwd)
 build="$root/build"
 repeats=${REPEATS:-21}
 sizes=(10 100 1000 10000)

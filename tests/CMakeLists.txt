@@ -62,3 +62,13 @@ add_test(NAME Layers.EveryIncludePointsDownOrWithinItsLayer
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME Layers.TheCheckNamesEveryBackEdge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_catches_back_edges.sh ${CMAKE_SOURCE_DIR})
+# Every shell command of README.md and docs/*.md, run in a scratch folder against this
+# build (the slow ones in the lighter form their `command-test` marks give). Not in a
+# sanitized build, whose runs take ten times longer, nor without the benchmarks, which
+# docs/benchmarks.md runs.
+if(NOT HPSIM_SANITIZE AND HPSIM_BUILD_BENCHMARKS)
+  add_test(NAME Docs.EveryDocumentedCommandRuns
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_documented_commands.py
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(Docs.EveryDocumentedCommandRuns PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
