@@ -8,7 +8,7 @@ components:
   pump: {type: hydraulic.flow_source, flow: 12 L/min}
   line: {type: hydraulic.chamber, volume: 0.5 L, p0: 1 bar}
   # 300 N*s/m stands for the valve's damping orifice; with less the poppet and the line's
-  # compliance sustain the classic relief-valve chatter (try --set relief.damping=50 N*s/m).
+  # compliance sustain the classic relief-valve chatter (try --set "relief.damping=50 N*s/m").
   relief: {type: hydraulic.relief_valve, seat_diameter: 6 mm, cracking_pressure: 100 bar,
            spring_stiffness: 20 kN/m, damping: 300 N*s/m}
   tank: {type: hydraulic.tank}
