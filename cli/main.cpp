@@ -1,6 +1,7 @@
-// hpsim command line: run, check, list, describe.
+// hpsim command line: run, check, graph, list, describe, batch and the analysis tools.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string_view>
@@ -20,7 +22,9 @@
 #include "framework/core/plugin.hpp"
 #include "framework/core/units.hpp"
 #include "framework/io/csv_table.hpp"
+#include "framework/io/output_file.hpp"
 #include "framework/io/recorder.hpp"
+#include "framework/io/schematic.hpp"
 #include "framework/io/state_space_file.hpp"
 #include "framework/netlist/netlist.hpp"
 #include "framework/numerics/identify.hpp"
@@ -209,6 +213,57 @@ int command_check(const std::string& model_path, const LoadOptions& options) {
       model.name, model.components.size(), system.num_nets(), system.size(), differential,
       system.size() - differential, system.nonzeros(), system.num_zero_crossings(),
       system.sample_groups().size(), model.outputs.size());
+  return 0;
+}
+
+// `hpsim graph`: the schematic as Graphviz DOT (to stdout, or a .dot file), or drawn by
+// Graphviz's dot as .svg or .png. The picture is written whole or not at all.
+int command_graph(const std::string& model_path, const LoadOptions& options,
+                  const std::string& output_path, int depth, const std::string& within) {
+  const hpsim::Model model = hpsim::load_model(model_path, options);
+  const std::string dot = hpsim::schematic_dot(model, depth, within);
+  const std::string format = std::filesystem::path(output_path).extension().string();
+  if (output_path.empty()) {
+    std::cout << dot;
+    return 0;
+  }
+  if (format == ".dot" || format == ".gv") {
+    hpsim::write_file_atomically(output_path, dot);
+    return 0;
+  }
+  if (format != ".svg" && format != ".png" && format != ".pdf") {
+    throw CLI::ValidationError("-o", fmt::format("'{}': the picture's name must end in .dot, "
+                                                 ".svg, .png or .pdf",
+                                                 output_path));
+  }
+  const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() / fmt::format("hpsim-graph-{}", ::getpid());
+  std::filesystem::create_directories(scratch);
+  const std::string dot_file = (scratch / "model.dot").string();
+  const std::string drawn_file = (scratch / ("model" + format)).string();
+  std::ofstream(dot_file) << dot;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const std::string type = "-T" + format.substr(1);
+    ::execlp("dot", "dot", type.c_str(), dot_file.c_str(), "-o", drawn_file.c_str(), nullptr);
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  std::string drawing;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    std::ifstream drawn(drawn_file, std::ios::binary);
+    drawing.assign(std::istreambuf_iterator<char>(drawn), {});
+  }
+  std::filesystem::remove_all(scratch);
+  if (drawing.empty()) {
+    std::cerr << fmt::format(
+        "hpsim: error: Graphviz's dot could not draw {} (is it installed? apt-get install "
+        "graphviz); `-o {}.dot` writes the graph without it\n",
+        output_path, std::filesystem::path(output_path).stem().string());
+    return 1;
+  }
+  hpsim::write_file_atomically(output_path, drawing);
   return 0;
 }
 
@@ -522,6 +577,26 @@ int main(int argc, char** argv) {
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
   add_plugin_option(check);
 
+  CLI::App* graph =
+      app.add_subcommand("graph", "draw the netlist: components, ports, nets, subsystems");
+  std::string graph_output;
+  int graph_depth = -1;
+  std::string graph_within;
+  graph->add_option("model", model_path, "netlist file (.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  graph->add_option(
+      "-o,--output", graph_output,
+      "picture: .svg, .png or .pdf (through Graphviz), or .dot; default: DOT to stdout");
+  graph
+      ->add_option("--depth", graph_depth,
+                   "subsystem levels to open (0: top level only; default: all)")
+      ->check(CLI::NonNegativeNumber);
+  graph->add_option("--within", graph_within,
+                    "draw only this subsystem instance, e.g. truck.corner1");
+  graph->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  add_plugin_option(graph);
+
   CLI::App* list = app.add_subcommand("list", "list the component types");
   add_plugin_option(list);
 
@@ -627,18 +702,15 @@ int main(int argc, char** argv) {
   plot->allow_extras();
 
   // CLI11 reports a mistyped command only as "A subcommand is required"; name it.
-  const auto is_command = [&](const std::string& word) {
-    for (const CLI::App* command :
-         {run, check, list, describe, loop, batch, merge, plot, linearize, identify}) {
-      if (command->check_name(word)) return true;
-    }
-    return false;
-  };
-  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
-    std::cerr << fmt::format(
-        "hpsim: error: unknown command '{}' (commands: run, check, list, "
-        "describe, loop, batch, merge, plot, linearize, identify; see --help)\n",
-        argv[1]);
+  std::vector<std::string> command_names;
+  bool known_command = false;
+  for (const CLI::App* command : app.get_subcommands({})) {
+    command_names.push_back(command->get_name());
+    if (argc > 1 && command->check_name(argv[1])) known_command = true;
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known_command) {
+    std::cerr << fmt::format("hpsim: error: unknown command '{}' (commands: {}; see --help)\n",
+                             argv[1], fmt::join(command_names, ", "));
     return 2;
   }
   // `plot` hands everything after it to the plotting tool, --help included.
@@ -663,6 +735,10 @@ int main(int argc, char** argv) {
       return command_run(model_path, output_path, options, quiet, metrics, metrics_from);
     }
     if (check->parsed()) return command_check(model_path, make_options(settings, ""));
+    if (graph->parsed()) {
+      return command_graph(model_path, make_options(settings, ""), graph_output, graph_depth,
+                           graph_within);
+    }
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
       if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
