@@ -503,8 +503,8 @@ int command_list() {
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
     const std::string origin = type->origin == "built-in" ? "" : "  [" + type->origin + "]";
-    std::cout << fmt::format("{:<34} {}{}\n", type->name,
-                             description.substr(0, description.find('\n')), origin);
+    std::cout << fmt::format("{:<34} {}{}\n", type->name, hpsim::first_sentence(description),
+                             origin);
   }
   return 0;
 }

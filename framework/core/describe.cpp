@@ -2,9 +2,32 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <stdexcept>
 
 namespace hpsim {
+
+std::string first_sentence(const std::string& description) {
+  std::string paragraph;
+  std::size_t start = 0;
+  while (start < description.size()) {
+    const std::size_t end = std::min(description.find('\n', start), description.size());
+    const std::string line = description.substr(start, end - start);
+    if (line.empty() || (!paragraph.empty() && line.front() == ' ')) break;
+    paragraph += (paragraph.empty() ? "" : " ") + line;
+    start = end + 1;
+  }
+  for (std::size_t dot = paragraph.find(". "); dot != std::string::npos;
+       dot = paragraph.find(". ", dot + 1)) {
+    // "Eqs. 53-57" is not a sentence's end: the next one starts with a capital.
+    if (dot + 2 < paragraph.size() &&
+        std::isupper(static_cast<unsigned char>(paragraph[dot + 2]))) {
+      return paragraph.substr(0, dot + 1);
+    }
+  }
+  return paragraph;
+}
 
 namespace {
 
