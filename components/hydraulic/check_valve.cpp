@@ -4,6 +4,7 @@
 
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -77,7 +78,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const bool closed = hysteresis_ > 0.0 && x.mode(open_) < 0.5;
     const double threshold = hysteresis_ > 0.0 ? cracking_ - hysteresis_ : cracking_;
     S q(0.0);
@@ -95,8 +96,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
         }
       }
     }
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
     if (!gradient_law_) x.observe(opening_, opening);
@@ -104,7 +104,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
 
   // Closed: dp - p_crack (rising: opens). Open: (p_crack - hysteresis) - dp (rising: closes).
   void zero_crossings(const LocalState& x, std::span<double> g) const override {
-    const double dp = x.across(a_) - x.across(b_);
+    const double dp = pressure_drop(x, a_, b_);
     g[0] = x.mode(open_) > 0.5 ? (cracking_ - hysteresis_) - dp : dp - cracking_;
   }
 
@@ -113,7 +113,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
   }
 
   void initialize_modes(const LocalState& x, Modes& modes) const override {
-    if (hysteresis_ > 0.0) modes.set(open_, x.across(a_) - x.across(b_) > cracking_ ? 1.0 : 0.0);
+    if (hysteresis_ > 0.0) modes.set(open_, pressure_drop(x, a_, b_) > cracking_ ? 1.0 : 0.0);
   }
 
  private:

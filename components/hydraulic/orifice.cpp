@@ -2,6 +2,7 @@
 
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -35,13 +36,12 @@ class Orifice final : public ComponentBase<Orifice> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const S q = fluid_.restriction_flow(x.across(a_), x.across(b_), [&](const S& density) {
       return flow_number_orifice_flow(dp, density, area_, diameter_, cq_max_, lambda_crit_,
                                       viscosity_);
     });
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
     if (x.observing()) {

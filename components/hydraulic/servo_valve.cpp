@@ -1,6 +1,7 @@
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -84,18 +85,14 @@ class ServoValve final : public ComponentBase<ServoValve> {
     // full area on each edge at the centre, of the order of the leakage.
     const S forward = smooth_ramp(opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
     const S reverse = smooth_ramp(-opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
-    const S& p_p = x.across(p_);
-    const S& p_t = x.across(t_);
-    const S& p_a = x.across(a_);
-    const S& p_b = x.across(b_);
-    const S q_pa = edge_flow(p_p, p_a, forward);
-    const S q_bt = edge_flow(p_b, p_t, forward);
-    const S q_pb = edge_flow(p_p, p_b, reverse);
-    const S q_at = edge_flow(p_a, p_t, reverse);
-    x.add_through(p_, q_pa + q_pb);
-    x.add_through(t_, -(q_bt + q_at));
-    x.add_through(a_, q_at - q_pa);
-    x.add_through(b_, q_bt - q_pb);
+    const S q_pa = edge_flow(x, p_, a_, forward);
+    const S q_bt = edge_flow(x, b_, t_, forward);
+    const S q_pb = edge_flow(x, p_, b_, reverse);
+    const S q_at = edge_flow(x, a_, t_, reverse);
+    apply_flow(x, p_, a_, q_pa);
+    apply_flow(x, b_, t_, q_bt);
+    apply_flow(x, p_, b_, q_pb);
+    apply_flow(x, a_, t_, q_at);
     x.observe(opening_, opening);
     x.observe(flow_a_, q_pa - q_at);
     x.observe(flow_b_, q_pb - q_bt);
@@ -103,11 +100,12 @@ class ServoValve final : public ComponentBase<ServoValve> {
   }
 
  private:
+  // The flow of the edge from port `upstream` to port `downstream` at `opening`.
   template <class S>
-  S edge_flow(const S& upstream, const S& downstream, const S& opening) const {
-    return fluid_.restriction_flow(upstream, downstream, [&](const S& density) {
-      return regularized_turbulent_flow(S(upstream - downstream), S(cq_ * max_area_ * opening),
-                                        density, transition_);
+  S edge_flow(const Equations<S>& x, PortId upstream, PortId downstream, const S& opening) const {
+    return fluid_.restriction_flow(x.across(upstream), x.across(downstream), [&](const S& density) {
+      return regularized_turbulent_flow(pressure_drop(x, upstream, downstream),
+                                        S(cq_ * max_area_ * opening), density, transition_);
     });
   }
 

@@ -1,6 +1,7 @@
 #include <numbers>
 
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -37,10 +38,9 @@ class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const S q = regularized_turbulent_flow(dp, cq_area_, density_, transition_pressure_);
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
   }
