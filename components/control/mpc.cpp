@@ -13,31 +13,23 @@
 
 namespace hpsim {
 
-// Model-predictive controller (paper Eqs. 53-57), one input, run at each sample hit.
-// Prediction model: a discrete state-space file (from `hpsim identify` or `hpsim
-// linearize --discrete`), x(k+1) = A x + B u + K e, y = C x + D u + e. At hit k, with
-// e(k) = y_meas(k) - C x(k) - D u(k-1) and the moves du_0 .. du_{M-1} (u held after M):
-//   minimize  J = sum_{i=1..P} q (y(k+i) - R)^2 + sum_{l=0..M-1} r du_l^2        (Eq. 57)
-//   s.t.      u_min <= u(k+j) <= u_max  (Eq. 56),  |du_l| <= du_max,
-//             F_min |v| <= sgn(v) F(k+i) <= F_max |v|  (Eq. 55, v held at its measurement)
-// as a condensed QP: y(k+i) = C A^(i-1) (A x + K e) + G_i u(k-1) + sum_l G_(i-l) du_l,
-// G_m = D + sum_{j=1..m} C A^(j-1) B the step response. u(k) = u(k-1) + du_0 is applied
-// and held; x(k+1) = A x + B u(k) + K e. If the force band leaves no feasible move, it is
-// dropped for that hit (counted by the incident counter band_relaxed).
-//
-// The command starts at 0 clamped into [u_min, u_max], so holding it (du = 0) is always
-// feasible for the limits; a solve that still fails (the iteration limit) holds the last
-// command, counted by the incident counter failed_solves. The hessian does not change from
-// hit to hit: it is factored once, here, and each hit's QP starts from the previous hit's
-// active set (kept as modes, so a rerun repeats the same iterations).
+// Model-predictive controller; equations in kDescription (hpsim describe control.mpc).
+// The command starts inside [u_min, u_max] so that holding it (du = 0) is always feasible
+// for the limits. The hessian does not change from hit to hit: it is factored once, in the
+// constructor, and each hit's QP starts from the previous hit's active set (kept as modes,
+// so a rerun repeats the same iterations).
 class Mpc final : public ComponentBase<Mpc> {
  public:
   static constexpr const char* kDescription =
-      "Model-predictive controller (paper Eqs. 53-57) on a discrete state-space model file.\n"
+      "Model-predictive controller (paper Eqs. 53-57) on a discrete state-space model file\n"
+      "(from hpsim identify or hpsim linearize --discrete).\n"
       "  min sum_{i=1..P} q (y(k+i) - R)^2 + sum_{l<M} r du_l^2,  u_min <= u <= u_max,\n"
       "  |du| <= du_max,  F_min |v| <= sgn(v) F <= F_max |v| (optional force band, Eq. 55);\n"
+      "  u is held after the M moves, v at its measurement over the horizon;\n"
+      "  u(k) = u(k-1) + du_0 is applied and held until the next hit\n"
       "  innovations-form estimator x(k+1) = A x + B u + K (y - C x - D u)\n"
-      "A hit whose QP fails holds the last command (counted: failed_solves); the command\n"
+      "A hit whose force band leaves no feasible move drops the band (counted: band_relaxed);\n"
+      "a hit whose QP fails holds the last command (counted: failed_solves). The command\n"
       "starts at 0 clamped into [u_min, u_max].";
 
   explicit Mpc(Builder& b) {
@@ -233,7 +225,9 @@ class Mpc final : public ComponentBase<Mpc> {
     }
   }
 
-  // One plant output over the horizon: y(k+i) = phi_i start + G_i u(k-1) + moves_i du.
+  // One plant output over the horizon, condensed: y(k+i) = phi_i start + G_i u(k-1) +
+  // moves_i du, with start = A x + K e, phi_i = C A^(i-1) and G_m = D + sum_{j=1..m}
+  // C A^(j-1) B the step response.
   struct Prediction {
     Eigen::MatrixXd start_gain;  // P x n: C A^(i-1)
     Eigen::VectorXd step;        // P: G_i

@@ -5,20 +5,16 @@
 
 namespace hpsim {
 
-// Discrete PID controller (paper Eq. 59), run at each sample hit t_k = offset + k dT:
-//   e(k)   = SP(k) - PV(k)                                                   (Eq. 58)
-//   u_i(k) = u_i(k-1) + Kp/Ti (e(k) + e(k-1))/2 dT       (trapezoidal integral)
-//   u(k)   = Kp e(k) + u_i(k) - Kp Td/dT (PV(k) - PV(k-1))  (derivative on the measurement)
-// and held between hits. The output is limited to [u_min, u_max]; while it is limited,
-// the integral does not move further into the limit (conditional integration), so it
-// does not wind up. At the first hit e(k-1) = e(k) and PV(k-1) = PV(k): no derivative kick.
+// Discrete PID controller; equations in kDescription (hpsim describe control.pid).
 class Pid final : public ComponentBase<Pid> {
  public:
   static constexpr const char* kDescription =
       "Discrete PID controller (paper Eqs. 58-59), trapezoidal integral, derivative on the\n"
       "measurement, output limits with conditional-integration anti-windup.\n"
       "  u(k) = Kp e(k) + u_i(k) - Kp Td/dT (PV(k) - PV(k-1)),\n"
-      "  u_i(k) = u_i(k-1) + Kp/Ti (e(k) + e(k-1))/2 dT,  e = SP - PV";
+      "  u_i(k) = u_i(k-1) + Kp/Ti (e(k) + e(k-1))/2 dT,  e = SP - PV\n"
+      "  u is limited to [u_min, u_max]; while it is limited, u_i does not move further into\n"
+      "  the limit. At the first hit e(k-1) = e(k) and PV(k-1) = PV(k): no derivative kick.";
 
   explicit Pid(Builder& b) {
     period_ = b.sampled("sample period dT");

@@ -6,20 +6,7 @@
 
 namespace hpsim {
 
-// Gas-charged (hydro-pneumatic) accumulator (paper Eqs. 6-7), optionally behind an inlet
-// resistance.
-//   charged (p > p_pre): p_gas = p,  V_gas = V0 (p_pre / p)^(1/gamma)
-//   empty   (p <= p_pre): p_gas = p_pre, V_gas = V0 (the separator rests on its stop)
-//   V_liquid = V_dead + (V0 - V_gas);  q = (rho/rho0) (V_liquid / E(p) dp/dt + dV_liquid/dt)
-//   inlet: p_a - p = (R_l + R_t |q|) q, q an algebraic variable (p = p_a without
-//          resistance); without R_l, |q| is sqrt(q^2 + q_t^2), R_t q_t^2 = dp_t, so the
-//          law turns linear below the transition pressure dp_t
-// The inlet law is solved for dp, not q: its Newton iterations stay well-conditioned both
-// when the port pressure is given and when its flow is (a pump on the port).
-// The two gas laws are joined C1 over the 0.1 % of the precharge above it (smooth_onset):
-// empty is exactly empty up to p_pre, charged exactly charged from 1.001 p_pre. An event
-// there would chatter: an accumulator drained to its stop while a check valve still
-// feeds it sits on p = p_pre, switching at every step.
+// Gas-charged accumulator; equations in kDescription (hpsim describe hydraulic.accumulator).
 class Accumulator final : public ComponentBase<Accumulator> {
  public:
   static constexpr const char* kDescription =
@@ -97,6 +84,8 @@ class Accumulator final : public ComponentBase<Accumulator> {
       q = x.value(inlet_flow_);
       const S magnitude =
           transition_flow_ > 0.0 ? sqrt(q * q + transition_flow_ * transition_flow_) : abs(q);
+      // The inlet law is solved for dp, not q: its Newton iterations stay well-conditioned
+      // both when the port pressure is given and when its flow is (a pump on the port).
       x.set_residual(inlet_flow_, x.across(port_) - p - (laminar_ + turbulent_ * magnitude) * q);
       x.set_residual(inside_, stored - q);
     }

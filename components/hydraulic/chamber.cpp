@@ -5,9 +5,7 @@
 
 namespace hpsim {
 
-// A rigid chamber of liquid with entrained air (paper Eq. 8), any number of ports.
-//   formulation mass:   sum q_in = (rho(p)/rho0) V / E(p) dp/dt
-//   formulation volume: sum q_in = V / E(p) dp/dt
+// Rigid chamber of liquid; equations in kDescription (hpsim describe hydraulic.chamber).
 class Chamber final : public ComponentBase<Chamber> {
  public:
   static constexpr const char* kDescription =

@@ -9,15 +9,7 @@
 
 namespace hpsim {
 
-// Check valve (paper Eqs. 9-12): closed until p_a - p_b exceeds the cracking pressure.
-//   gradient law: q = grad (dp - p_crack)                              (Eq. 11)
-//   orifice law:  xv = (dp - p_crack)/(p_sat - p_crack) in [0, 1],      (Eq. 9)
-//                 q = (rho/rho0) cd xv A_max sqrt(2 dp / rho)           (Eqs. 10, 12)
-// The corners at cracking (and saturation) are rounded over `transition_pressure` inside
-// the opening range (smooth_onset): no flow up to p_crack, the laws above exact from
-// p_crack + transition (and up to p_sat - transition, fully open from p_sat). Without
-// hysteresis the law is C1 and needs no event. With hysteresis the valve is a real
-// two-mode switch: it opens at p_crack and closes at p_crack - hysteresis.
+// Check valve; equations in kDescription (hpsim describe hydraulic.check_valve).
 class CheckValve final : public ComponentBase<CheckValve> {
  public:
   static constexpr const char* kDescription =

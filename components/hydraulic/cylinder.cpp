@@ -7,16 +7,9 @@
 
 namespace hpsim {
 
-// Double-acting single-rod cylinder, the body of a damper: two compressible chambers
-// whose volumes follow the stroke, and the force of their pressures (paper Eq. 1).
-//   z: extension from mid-stroke, dz/dt = v_rod - v_body
-//   V_r = V_dead,r + A_r (L/2 - z)  (rebound, annulus side)
-//   V_c = V_dead,c + A_c (L/2 + z)  (compression, piston side)
-//   q_r = (rho/rho0)(V_r/E dp_r/dt - A_r dz/dt),  q_c = (rho/rho0)(V_c/E dp_c/dt + A_c dz/dt)
-//   (formulation volume: without the factors rho/rho0)
-//   T = p_r A_r - p_c A_c + p_atm (A_c - A_r) + F_friction + F_stops
-// T is the damper force, positive when it pulls its ends together (resisting extension),
-// so rebound forces are positive in F-V plots.
+// Single-rod cylinder; equations in kDescription (hpsim describe hydraulic.cylinder).
+// Its force is positive when it resists extension so that rebound forces are positive in
+// F-V plots.
 class Cylinder final : public ComponentBase<Cylinder> {
  public:
   static constexpr const char* kDescription =

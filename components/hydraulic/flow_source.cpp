@@ -2,9 +2,7 @@
 
 namespace hpsim {
 
-// Ideal flow source (a fixed-displacement pump at constant speed): delivers its flow
-// into its net whatever the pressure.
-//   through = -q_set   (q_set: parameter, or the signal q_set when connected)
+// Ideal flow source; equations in kDescription (hpsim describe hydraulic.flow_source).
 class FlowSource final : public ComponentBase<FlowSource> {
  public:
   static constexpr const char* kDescription =

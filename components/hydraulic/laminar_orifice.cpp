@@ -3,11 +3,7 @@
 
 namespace hpsim {
 
-// Two-way laminar restrictor: flow proportional to the pressure drop.
-//   q = G dp,  dp = p_a - p_b
-// q is a flow at reference density (mass flow / rho0). A laminar restriction at a given
-// kinematic viscosity nu passes the mass flow pi d^4 dp / (128 nu L) (Hagen-Poiseuille)
-// whatever the density, so G needs no density correction.
+// Laminar restrictor; equations in kDescription (hpsim describe hydraulic.laminar_orifice).
 class LaminarOrifice final : public ComponentBase<LaminarOrifice> {
  public:
   static constexpr const char* kDescription =

@@ -5,12 +5,7 @@
 
 namespace hpsim {
 
-// A hose or pipe as one lumped node: its compliance in the middle, half its resistance
-// on each side (laminar Hagen-Poiseuille plus turbulent friction).
-//   dp = R_l q + R_t q |q|  on each half, solved for q:
-//   q = 2 dp / (R_l + sqrt(R_l^2 + 4 R_t |dp|))
-//   R_l = 128 mu (L/2) / (pi d^4),  R_t = f (L/2) rho / (2 d A^2)
-//   q_a - q_b = (rho/rho0) V / E(p_m) dp_m/dt,   V = A L  (formulation volume: no rho/rho0)
+// Lumped hose or pipe; equations in kDescription (hpsim describe hydraulic.line).
 class Line final : public ComponentBase<Line> {
  public:
   static constexpr const char* kDescription =

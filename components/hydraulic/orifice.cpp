@@ -7,8 +7,7 @@
 
 namespace hpsim {
 
-// Orifice with the flow-number law of the paper (Eqs. 2-5).
-//   q = (rho/rho0) Cq A sqrt(2|dp|/rho) sign(dp),  Cq = Cq_max tanh(2 lambda/lambda_crit)
+// Flow-number orifice; equations in kDescription (hpsim describe hydraulic.orifice).
 class Orifice final : public ComponentBase<Orifice> {
  public:
   static constexpr const char* kDescription =

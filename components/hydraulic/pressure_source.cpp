@@ -2,9 +2,7 @@
 
 namespace hpsim {
 
-// Imposes the pressure of its net and supplies whatever flow that takes.
-//   p_a = p_set            (p_set: parameter, or the signal input when connected)
-//   q_supplied: unknown,   flow into the net
+// Ideal pressure source; equations in kDescription (hpsim describe hydraulic.pressure_source).
 class PressureSource : public ComponentBase<PressureSource> {
  public:
   static constexpr const char* kDescription =
@@ -43,7 +41,7 @@ class PressureSource : public ComponentBase<PressureSource> {
   ObservableId flow_;
 };
 
-// A reservoir at constant pressure, atmospheric by default.
+// Tank; equations in kDescription (hpsim describe hydraulic.tank).
 class Tank final : public PressureSource {
  public:
   static constexpr const char* kDescription =

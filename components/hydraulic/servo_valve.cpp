@@ -6,12 +6,7 @@
 
 namespace hpsim {
 
-// 4/3 servo valve, critically lapped (zero dead band), paper Eqs. 35-40.
-//   spool: x'' + 2 zeta wn x' + wn^2 x = wn^2 sat(u)              (Eq. 37, corrected)
-//   opening xo = sat(x_h), x_h the spool seen through the play `hysteresis` (Eq. 40)
-//   xo > 0: P->A and B->T open with area A_max xo;  xo < 0: P->B and A->T, A_max |xo|
-//   each edge: q = (rho/rho0) Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4)  (Eqs. 35-36)
-//   plus a leakage area A_leak on every edge.
+// 4/3 servo valve; equations in kDescription (hpsim describe hydraulic.servo_valve).
 class ServoValve final : public ComponentBase<ServoValve> {
  public:
   static constexpr const char* kDescription =

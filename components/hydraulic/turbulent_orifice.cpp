@@ -6,11 +6,9 @@
 
 namespace hpsim {
 
-// Sharp-edged orifice with a constant discharge coefficient and a laminar core.
-//   q = Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4),  dp = p_a - p_b,  A = pi d^2 / 4
-// rho is constant: the textbook orifice, which with hydraulic.volume makes circuits of
-// constant fluid properties (closed forms, the framework benchmark bench/volume_chain).
-// hydraulic.orifice, check_valve and servo_valve take rho(p) from the fluid model.
+// Sharp-edged orifice; equations in kDescription (hpsim describe hydraulic.turbulent_orifice).
+// Its density is constant so that with hydraulic.volume it makes circuits of constant fluid
+// properties: closed forms, and the framework benchmark bench/volume_chain.
 class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
  public:
   static constexpr const char* kDescription =

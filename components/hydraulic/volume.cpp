@@ -2,14 +2,7 @@
 
 namespace hpsim {
 
-// A fixed volume of liquid, the classic lumped compliance with bulk modulus B.
-//   q = (V / B) dp/dt                 q: flow into the volume at port a
-//   m = rho0 V (1 + (p - p_atm) / B)  stored fluid mass
-// q is the volume balance dp/dt = B/V q of classic tools and, read as a flow at reference
-// density, the exact mass balance dm/dt = rho0 q of a liquid whose density is linear in p:
-// closed circuits conserve m exactly. That liquid's modulus rho dp/drho = B + p - p_atm
-// is B to (p - p_atm)/B (0.7 % at 100 bar); the constant-modulus liquid is
-// hydraulic.chamber with air_fraction: 0, which offers both formulations.
+// Fixed volume of liquid; equations in kDescription (hpsim describe hydraulic.volume).
 class Volume final : public ComponentBase<Volume> {
  public:
   static constexpr const char* kDescription =
@@ -19,7 +12,7 @@ class Volume final : public ComponentBase<Volume> {
       "q is the volume balance dp/dt = B/V q and, as a flow at reference density, the mass\n"
       "balance of a liquid with density linear in p, rho = rho0 (1 + (p - p_atm)/B): its\n"
       "modulus rho dp/drho = B + p - p_atm is B to (p - p_atm)/B (0.7 % at 100 bar). For the\n"
-      "constant-modulus liquid use hydraulic.chamber with air_fraction: 0.\n"
+      "constant-modulus liquid use hydraulic.chamber with air_fraction: 0 (either formulation).\n"
       "All ports of a net share its pressure; connect any number of flows to a.";
 
   explicit Volume(Builder& b)

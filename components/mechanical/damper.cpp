@@ -4,8 +4,7 @@
 
 namespace hpsim {
 
-// Linear viscous damper between flanges a and b (translational or rotational).
-//   T = c (v_b - v_a)        tension, applied as +T at b and -T at a
+// Linear damper; equations in kDescription (translational.damper, rotational.damper).
 template <class Axis>
 class LinearDamper final : public ComponentBase<LinearDamper<Axis>> {
  public:

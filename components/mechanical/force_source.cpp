@@ -3,8 +3,7 @@
 
 namespace hpsim {
 
-// Applies the force (torque) of its signal input to its net, in the + direction.
-//   through = -u      (the net receives +u)
+// Force or torque source; equations in kDescription (translational.force, rotational.torque).
 template <class Axis>
 class EffortSource final : public ComponentBase<EffortSource<Axis>> {
  public:

@@ -3,8 +3,7 @@
 
 namespace hpsim {
 
-// A fixed point: imposes zero velocity and takes whatever reaction that needs.
-//   v_p = 0;   f: unknown reaction
+// Fixed point or shaft; equations in kDescription (translational.ground, rotational.fixed).
 template <class Axis>
 class Fixed final : public ComponentBase<Fixed<Axis>> {
  public:

@@ -3,10 +3,7 @@
 
 namespace hpsim {
 
-// A lumped inertia on one axis: a point mass (translational, positive up when gravity is
-// on) or a rotating inertia.
-//   f = m dv/dt + m g      f: force (torque) from the net, g only with gravity
-//   dx/dt = v
+// Point mass or inertia; equations in kDescription (translational.mass, rotational.inertia).
 template <class Axis>
 class Inertia final : public ComponentBase<Inertia<Axis>> {
  public:

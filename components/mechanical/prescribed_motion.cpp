@@ -5,8 +5,7 @@
 
 namespace hpsim {
 
-// Imposes a position x(t) on its net (as the velocity dx/dt, the across variable).
-//   v_p = dx/dt(t);   f: unknown force that takes
+// Prescribed motion; equations in kDescription (hpsim describe translational.prescribed_motion).
 class PrescribedMotion final : public ComponentBase<PrescribedMotion> {
  public:
   static constexpr const char* kDescription =

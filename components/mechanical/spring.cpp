@@ -4,9 +4,7 @@
 
 namespace hpsim {
 
-// Linear spring between flanges a and b (translational or torsional).
-//   d(s)/dt = v_b - v_a      s: extension from the free length (twist angle)
-//   T = k s + f0             tension, applied as +T at b and -T at a
+// Linear spring; equations in kDescription (translational.spring, rotational.spring).
 template <class Axis>
 class LinearSpring final : public ComponentBase<LinearSpring<Axis>> {
  public:

@@ -6,7 +6,7 @@
 
 namespace hpsim {
 
-// Gain.  y = k u
+// Gain; equation in kDescription (hpsim describe signal.gain).
 class Gain final : public ComponentBase<Gain> {
  public:
   static constexpr const char* kDescription = "Gain: scales its input.\n  y = gain * u";
@@ -27,7 +27,7 @@ class Gain final : public ComponentBase<Gain> {
   PortId input_, output_;
 };
 
-// Weighted sum of n inputs.  y = sum_i w_i u_i
+// Weighted sum; equation in kDescription (hpsim describe signal.sum).
 class Sum final : public ComponentBase<Sum> {
  public:
   static constexpr const char* kDescription =
@@ -55,12 +55,14 @@ class Sum final : public ComponentBase<Sum> {
   PortId output_;
 };
 
-// Saturation.  y = min(max(u, lower), upper)
-// Piecewise linear: a continuous loop through it has a corner in its Jacobian where u
-// crosses a limit; in a sampled controller it acts only at the hits.
+// Saturation; equation in kDescription (hpsim describe signal.saturation).
 class Saturation final : public ComponentBase<Saturation> {
  public:
-  static constexpr const char* kDescription = "Saturation.\n  y = min(max(u, lower), upper)";
+  static constexpr const char* kDescription =
+      "Saturation.\n"
+      "  y = min(max(u, lower), upper)\n"
+      "Piecewise linear: a continuous loop through it has a corner in its Jacobian where u\n"
+      "crosses a limit; in a sampled controller it acts only at the hits.";
 
   explicit Saturation(Builder& b) {
     lower_ = b.real("lower", "1", std::nullopt, Bounds::any(), "lower limit");

@@ -4,7 +4,7 @@
 
 namespace hpsim {
 
-// First-order low-pass filter.  T dy/dt + y = k u,  T = 1 / (2 pi f_c)
+// First-order low-pass filter; equation in kDescription (hpsim describe signal.low_pass).
 class LowPass final : public ComponentBase<LowPass> {
  public:
   static constexpr const char* kDescription =
@@ -35,12 +35,11 @@ class LowPass final : public ComponentBase<LowPass> {
   VarId state_;
 };
 
-// Second-order filter (low-pass, or the dynamics of a sensor or actuator).
-//   y'' + 2 zeta w_n y' + w_n^2 y = k w_n^2 u,  w_n = 2 pi f_n
+// Second-order filter; equation in kDescription (hpsim describe signal.second_order).
 class SecondOrder final : public ComponentBase<SecondOrder> {
  public:
   static constexpr const char* kDescription =
-      "Second-order filter.\n"
+      "Second-order filter: a low-pass, or the dynamics of a sensor or actuator.\n"
       "  y'' + 2 zeta w_n y' + w_n^2 y = gain w_n^2 u,  w_n = 2 pi frequency; starts at rest";
 
   explicit SecondOrder(Builder& b) {

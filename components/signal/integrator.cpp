@@ -2,7 +2,7 @@
 
 namespace hpsim {
 
-// Continuous integrator.   dy/dt = k u,  y(0) = y0
+// Continuous integrator; equation in kDescription (hpsim describe signal.integrator).
 class Integrator final : public ComponentBase<Integrator> {
  public:
   static constexpr const char* kDescription =

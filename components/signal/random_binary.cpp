@@ -5,16 +5,15 @@
 
 namespace hpsim {
 
-// Random binary signal (an identification input): +-amplitude, redrawn every period,
-// seeded; the solver restarts at each redraw.
-//   y(t) = amplitude * (b_k ? 1 : -1),  k = floor((t - start) / period),  P(b_k) = 1/2
-// and 0 before `start`. Each level is a function of (seed, k), not of the run's history.
+// Random binary signal; equation in kDescription (hpsim describe signal.random_binary).
 class RandomBinary final : public ComponentBase<RandomBinary> {
  public:
   static constexpr const char* kDescription =
       "Random binary signal for identification: +-amplitude, redrawn every period (seeded).\n"
       "  y = amplitude * (+1 or -1 with equal odds) on [start + k period, start + (k+1) period),"
-      "\n  0 before start";
+      "\n  0 before start\n"
+      "Each level is a function of (seed, k), not of the run's history; the solver restarts\n"
+      "at each redraw.";
 
   explicit RandomBinary(Builder& b) {
     amplitude_ = b.real("amplitude", "1", 1.0, Bounds::any(), "level");

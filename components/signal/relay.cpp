@@ -2,9 +2,7 @@
 
 namespace hpsim {
 
-// Relay with hysteresis: switches on when u rises through `on_threshold` and off when
-// it falls through `off_threshold`; the switch is an event found by root finding.
-//   y = on_value (on) | off_value (off)
+// Relay with hysteresis; equations in kDescription (hpsim describe signal.relay).
 class Relay final : public ComponentBase<Relay> {
  public:
   static constexpr const char* kDescription =

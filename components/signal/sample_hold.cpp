@@ -2,8 +2,7 @@
 
 namespace hpsim {
 
-// Zero-order hold: samples u at t_k = offset + k * period and holds it.
-//   y(t) = u(t_k)  for t_k <= t < t_k+1
+// Zero-order hold; equation in kDescription (hpsim describe signal.sample_hold).
 class SampleHold final : public ComponentBase<SampleHold> {
  public:
   static constexpr const char* kDescription =

@@ -2,9 +2,7 @@
 
 namespace hpsim {
 
-// Sampled sensor: turns anything another component shows (an observable, a port's
-// across value, a variable) into a signal, sampled every period and held.
-//   y(t) = gain * q(t_k) + offset  for t_k <= t < t_k+1
+// Sampled sensor; equation in kDescription (hpsim describe signal.sensor).
 class Sensor final : public ComponentBase<Sensor> {
  public:
   static constexpr const char* kDescription =

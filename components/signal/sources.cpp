@@ -5,7 +5,7 @@
 
 namespace hpsim {
 
-// Constant signal.  y = value
+// Constant signal; equation in kDescription (hpsim describe signal.constant).
 class ConstantSignal final : public ComponentBase<ConstantSignal> {
  public:
   static constexpr const char* kDescription = "Constant signal.\n  y = value";

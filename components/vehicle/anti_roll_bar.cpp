@@ -3,11 +3,8 @@
 
 namespace hpsim {
 
-// Anti-roll bar between the two sides of an axle (paper Eq. 26): a torsion bar twisted
-// by the difference of the two suspension deflections.
-//   d(twist)/dt = ((v_body,L - v_wheel,L) - (v_body,R - v_wheel,R)) / track
-//   F = k_ar twist / track, pulling body and wheel together on the left (tension +F) and
-//   apart on the right (-F): F_ar = k_ar/(2d) (phi_body - phi_axle), as Eq. 26.
+// Anti-roll bar; equations in kDescription (hpsim describe vehicle.anti_roll_bar).
+// With track = 2d, F is Eq. 26's F_ar = k_ar/(2d) (phi_body - phi_axle).
 class AntiRollBar final : public ComponentBase<AntiRollBar> {
  public:
   static constexpr const char* kDescription =

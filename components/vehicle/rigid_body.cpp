@@ -9,22 +9,11 @@
 
 namespace hpsim {
 
-// A rigid body with six degrees of freedom (the truck's sprung mass, paper Eqs. 20-22 and
-// 30-32 in their general form), axes x forward, y left, z up (ISO 8855), ZYX Euler
-// angles (yaw psi, pitch theta, roll phi).
-//   m (dv/dt + omega x v) = sum F_k + m R^T g
-//   I domega/dt + omega x (I omega) = sum r_k x F_k
-//   Euler rates: phi' = p + (q sin phi + r cos phi) tan theta, theta' = q cos phi - r sin phi,
-//                psi' = (q sin phi + r cos phi) / cos theta;   X' = R v
-// Each attachment point k at r_k (body coordinates, from the CG) has three ports: x<k>
-// and y<k> along the body axes, z<k> along the body's z axis (or world vertical with
-// `z_ports: world`). The body imposes the point's velocity v_k = v + omega x r_k along each
-// port's direction d and takes the force f the net applies there, f d in body axes. World
-// vertical is d = R^T e_Z = (-sin theta, cos theta sin phi, cos theta cos phi): what a
-// wheel moving vertically on its tyre needs, since along the body's z axis a pitched body
-// at speed U would see a spurious U sin theta between mount and wheel. Where the paper writes
-// the small-angle form (Eqs. 30-32 sum forces times lever arms), this is the same to first
-// order; the coupling terms of Eqs. 20-22 are the omega x v terms.
+// Rigid body, 6 DOF; equations in kDescription (hpsim describe vehicle.rigid_body).
+// Paper Eqs. 20-22 and 30-32 (the truck's sprung mass) in their general form, axes as in
+// ISO 8855: where the paper writes the small-angle form (Eqs. 30-32 sum forces times lever
+// arms), this is the same to first order; the coupling terms of Eqs. 20-22 are the
+// omega x v terms.
 class RigidBody final : public ComponentBase<RigidBody> {
  public:
   static constexpr const char* kDescription =
@@ -37,7 +26,10 @@ class RigidBody final : public ComponentBase<RigidBody> {
       "  psi' = (q sin phi + r cos phi)/cos theta,  (X, Y, Z)' = R v\n"
       "  attachment k at r_k: ports x<k>, y<k> along the body axes and z<k> along world\n"
       "  vertical d = R^T e_Z (z_ports: world) or body z (z_ports: body, the default); each\n"
-      "  imposes d . (v + omega x r_k) on its net and applies the net's force f along d\n"
+      "  imposes d . (v + omega x r_k) on its net and applies the net's force f along d;\n"
+      "  world vertical, d = (-sin theta, cos theta sin phi, cos theta cos phi), suits a wheel\n"
+      "  moving vertically on its tyre: along body z a pitched body at speed U would see a\n"
+      "  spurious U sin theta between mount and wheel\n"
       "  az<k> = d . (a + omega' x r_k + omega x (omega x r_k)), the attachment's inertial\n"
       "  acceleration along d: an observable, and signal output a<k> if acceleration_outputs";
 

@@ -9,25 +9,13 @@
 
 namespace hpsim {
 
-// Road height z under a wheel and its rate z', as the signals y and dy, of one of these kinds
-// (profiles in road_profile.hpp):
-//   random_steps: a new level uniform in [min, max] every period, from a seed (the
-//     paper's quarter-car road); with rise_time > 0 each step is a half-cosine
-//       z = z0 + (z1 - z0) (1 - cos(pi s)) / 2,  z' = (z1 - z0) pi sin(pi s) / (2 rise_time)
-//   iso8608: ISO 8608 class A-H at speed V by harmonic superposition,
-//     z(t) = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),
-//     Gd(n) = Gd(n0) (n/n0)^-2, n0 = 0.1 1/m, Gd(n0) = 16e-6 m^3 (A) x 4 per class
-//   filtered_noise: paper Eq. 60, z' = -2 pi n00 V z + 2 pi n0 sqrt(Gd(n0) V) w
-//   sine: amplitude sin(2 pi f (t - delay) + phase)
-// coherence isotropic makes an iso8608 or filtered_noise track coherent with the partner
-// track of partner_seed (a right wheel's with its left wheel's), track_spacing B away.
-// Random numbers depend only on (seed, index), so a road is the same in every run.
+// Road height signal; equations in kDescription (hpsim describe vehicle.road).
 class Road final : public ComponentBase<Road> {
  public:
   static constexpr const char* kDescription =
       "Road height signal y [m] under a wheel and its rate dy = dy/dt [m/s].\n"
-      "  kind random_steps: level uniform in [min, max], new every period (seeded);\n"
-      "    rise_time > 0 makes each step a half-cosine of that duration,\n"
+      "  kind random_steps (the paper's quarter-car road): level uniform in [min, max], new\n"
+      "    every period (seeded); rise_time > 0 makes each step a half-cosine of that duration,\n"
       "    z = z0 + (z1 - z0)(1 - cos(pi s))/2, s = (t - t_step)/rise_time; with rise_time 0\n"
       "    the rate is unbounded at the steps: dy may then feed nothing that reads it\n"
       "  kind iso8608: z = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i V (t - delay) + phi_i),\n"
@@ -45,7 +33,8 @@ class Road final : public ComponentBase<Road> {
       "    iso8608: harmonic i = gamma_i x the partner's + sqrt(1 - gamma_i^2) x its own\n"
       "    filtered_noise: z = z_own + y, y' = -b (y - (z_partner - z_own)), b = V/B: the\n"
       "    spectrum kept, coherence (real part) 1/(1 + (2 pi n B)^2), which gives the\n"
-      "    left-right difference (the roll input) the isotropic surface's variance";
+      "    left-right difference (the roll input) the isotropic surface's variance\n"
+      "Random numbers depend only on (seed, index): a road is the same in every run.";
 
   explicit Road(Builder& b) {
     const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},

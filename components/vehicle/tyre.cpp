@@ -5,26 +5,18 @@
 
 namespace hpsim {
 
-// A tyre with slip forces (paper Eqs. 27-29, 33): the vertical contact of
-// VerticalContact, plus longitudinal and lateral forces from slip at the contact patch.
-//   contact velocities (wheel frame, steer delta): Vcx = Vx cos d + Vy sin d,
-//                                                  Vcy = -Vx sin d + Vy cos d
-//   slip ratio kappa = (w R - Vcx) / |Vcx|_s,  slip angle alpha = atan(Vcy / |Vcx|_s)
-//   linear: Fxw = Cx kappa,  Fyw = -Ca alpha
-//   dugoff: lambda = mu Fz / (2 sqrt((Cx kappa)^2 + (Ca tan alpha)^2)),
-//           f = lambda (2 - lambda) below 1, else 1;  Fxw = f Cx kappa, Fyw = -f Ca tan alpha
-//   rolling resistance: a moment -R f_r Fz tanh(w R / v_s) on the wheel (the load acts
-//   ahead of the hub); the slip force it calls up is what slows the vehicle
-//   body axes (Eqs. 27-28): Fx = Fxw cos d - Fyw sin d,  Fy = Fxw sin d + Fyw cos d
-//   on the wheel (Eq. 33): torque -R Fxw, plus the rolling-resistance moment
-// |Vcx|_s = sqrt(Vcx^2 + v_s^2) keeps the slips finite at standstill.
+// Tyre with slip forces; equations in kDescription (hpsim describe vehicle.tyre).
+// Rolling resistance is a moment on the wheel because the load acts ahead of the hub; the
+// slip force that moment calls up is what slows the vehicle.
 class Tyre final : public ContactComponent<Tyre> {
  public:
   static constexpr const char* kDescription =
       "Tyre with vertical contact (lift-off) and slip forces (paper Eqs. 27-29, 33).\n"
       "  Vcx = Vx cos d + Vy sin d,  Vcy = -Vx sin d + Vy cos d   (d: steer angle)\n"
       "  kappa = (w R - Vcx)/|Vcx|_s,  alpha = atan(Vcy/|Vcx|_s),  |Vcx|_s = sqrt(Vcx^2 + v_s^2)\n"
-      "  linear: Fxw = Cx kappa, Fyw = -Ca alpha;  dugoff: saturated by mu Fz (lambda law)\n"
+      "  linear: Fxw = Cx kappa, Fyw = -Ca alpha\n"
+      "  dugoff: Fxw = f Cx kappa, Fyw = -f Ca tan(alpha), f = lambda (2 - lambda) for\n"
+      "    lambda < 1 (else 1), lambda = mu Fz / (2 sqrt((Cx kappa)^2 + (Ca tan(alpha))^2))\n"
       "  torque on the wheel -R (Fxw + f_r Fz tanh(w R/v_s))  (rolling resistance: a moment)\n"
       "  Fx = Fxw cos d - Fyw sin d, Fy = Fxw sin d + Fyw cos d on the hub's x and y nets\n"
       "  vertical: as vehicle.tyre_vertical (damping_on relative: c on z_road' - v_hub, from "

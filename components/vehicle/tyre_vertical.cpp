@@ -3,8 +3,7 @@
 
 namespace hpsim {
 
-// Vertical tyre: a point-contact spring and damper between the road height (a signal)
-// and the hub, that can lift off (see VerticalContact for the two damping laws).
+// Vertical tyre; equations in kDescription (hpsim describe vehicle.tyre_vertical).
 class TyreVertical final : public ContactComponent<TyreVertical> {
  public:
   static constexpr const char* kDescription =
