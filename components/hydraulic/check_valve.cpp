@@ -4,19 +4,12 @@
 
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
 
-// Check valve (paper Eqs. 9-12): closed until p_a - p_b exceeds the cracking pressure.
-//   gradient law: q = grad (dp - p_crack)                              (Eq. 11)
-//   orifice law:  xv = (dp - p_crack)/(p_sat - p_crack) in [0, 1],      (Eq. 9)
-//                 q = (rho/rho0) cd xv A_max sqrt(2 dp / rho)           (Eqs. 10, 12)
-// The corners at cracking (and saturation) are rounded over `transition_pressure` inside
-// the opening range (smooth_onset): no flow up to p_crack, the laws above exact from
-// p_crack + transition (and up to p_sat - transition, fully open from p_sat). Without
-// hysteresis the law is C1 and needs no event. With hysteresis the valve is a real
-// two-mode switch: it opens at p_crack and closes at p_crack - hysteresis.
+// Check valve; equations in kDescription (hpsim describe hydraulic.check_valve).
 class CheckValve final : public ComponentBase<CheckValve> {
  public:
   static constexpr const char* kDescription =
@@ -77,7 +70,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const bool closed = hysteresis_ > 0.0 && x.mode(open_) < 0.5;
     const double threshold = hysteresis_ > 0.0 ? cracking_ - hysteresis_ : cracking_;
     S q(0.0);
@@ -95,8 +88,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
         }
       }
     }
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
     if (!gradient_law_) x.observe(opening_, opening);
@@ -104,7 +96,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
 
   // Closed: dp - p_crack (rising: opens). Open: (p_crack - hysteresis) - dp (rising: closes).
   void zero_crossings(const LocalState& x, std::span<double> g) const override {
-    const double dp = x.across(a_) - x.across(b_);
+    const double dp = pressure_drop(x, a_, b_);
     g[0] = x.mode(open_) > 0.5 ? (cracking_ - hysteresis_) - dp : dp - cracking_;
   }
 
@@ -113,7 +105,7 @@ class CheckValve final : public ComponentBase<CheckValve> {
   }
 
   void initialize_modes(const LocalState& x, Modes& modes) const override {
-    if (hysteresis_ > 0.0) modes.set(open_, x.across(a_) - x.across(b_) > cracking_ ? 1.0 : 0.0);
+    if (hysteresis_ > 0.0) modes.set(open_, pressure_drop(x, a_, b_) > cracking_ ? 1.0 : 0.0);
   }
 
  private:

@@ -1,12 +1,9 @@
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
 
-// Two-way laminar restrictor: flow proportional to the pressure drop.
-//   q = G dp,  dp = p_a - p_b
-// q is a flow at reference density (mass flow / rho0). A laminar restriction at a given
-// kinematic viscosity nu passes the mass flow pi d^4 dp / (128 nu L) (Hagen-Poiseuille)
-// whatever the density, so G needs no density correction.
+// Laminar restrictor; equations in kDescription (hpsim describe hydraulic.laminar_orifice).
 class LaminarOrifice final : public ComponentBase<LaminarOrifice> {
  public:
   static constexpr const char* kDescription =
@@ -26,10 +23,9 @@ class LaminarOrifice final : public ComponentBase<LaminarOrifice> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const S q = conductance_ * dp;
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
   }

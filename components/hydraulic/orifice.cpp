@@ -2,12 +2,12 @@
 
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
 
-// Orifice with the flow-number law of the paper (Eqs. 2-5).
-//   q = (rho/rho0) Cq A sqrt(2|dp|/rho) sign(dp),  Cq = Cq_max tanh(2 lambda/lambda_crit)
+// Flow-number orifice; equations in kDescription (hpsim describe hydraulic.orifice).
 class Orifice final : public ComponentBase<Orifice> {
  public:
   static constexpr const char* kDescription =
@@ -35,13 +35,12 @@ class Orifice final : public ComponentBase<Orifice> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const S q = fluid_.restriction_flow(x.across(a_), x.across(b_), [&](const S& density) {
       return flow_number_orifice_flow(dp, density, area_, diameter_, cq_max_, lambda_crit_,
                                       viscosity_);
     });
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
     if (x.observing()) {

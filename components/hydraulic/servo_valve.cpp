@@ -1,16 +1,12 @@
 #include "components/common/smooth.hpp"
 #include "components/hydraulic/fluid_properties.hpp"
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
 
-// 4/3 servo valve, critically lapped (zero dead band), paper Eqs. 35-40.
-//   spool: x'' + 2 zeta wn x' + wn^2 x = wn^2 sat(u)              (Eq. 37, corrected)
-//   opening xo = sat(x_h), x_h the spool seen through the play `hysteresis` (Eq. 40)
-//   xo > 0: P->A and B->T open with area A_max xo;  xo < 0: P->B and A->T, A_max |xo|
-//   each edge: q = (rho/rho0) Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4)  (Eqs. 35-36)
-//   plus a leakage area A_leak on every edge.
+// 4/3 servo valve; equations in kDescription (hpsim describe hydraulic.servo_valve).
 class ServoValve final : public ComponentBase<ServoValve> {
  public:
   static constexpr const char* kDescription =
@@ -84,18 +80,14 @@ class ServoValve final : public ComponentBase<ServoValve> {
     // full area on each edge at the centre, of the order of the leakage.
     const S forward = smooth_ramp(opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
     const S reverse = smooth_ramp(-opening + 0.5 * kSaturationWidth, kSaturationWidth) + leakage_;
-    const S& p_p = x.across(p_);
-    const S& p_t = x.across(t_);
-    const S& p_a = x.across(a_);
-    const S& p_b = x.across(b_);
-    const S q_pa = edge_flow(p_p, p_a, forward);
-    const S q_bt = edge_flow(p_b, p_t, forward);
-    const S q_pb = edge_flow(p_p, p_b, reverse);
-    const S q_at = edge_flow(p_a, p_t, reverse);
-    x.add_through(p_, q_pa + q_pb);
-    x.add_through(t_, -(q_bt + q_at));
-    x.add_through(a_, q_at - q_pa);
-    x.add_through(b_, q_bt - q_pb);
+    const S q_pa = edge_flow(x, p_, a_, forward);
+    const S q_bt = edge_flow(x, b_, t_, forward);
+    const S q_pb = edge_flow(x, p_, b_, reverse);
+    const S q_at = edge_flow(x, a_, t_, reverse);
+    apply_flow(x, p_, a_, q_pa);
+    apply_flow(x, b_, t_, q_bt);
+    apply_flow(x, p_, b_, q_pb);
+    apply_flow(x, a_, t_, q_at);
     x.observe(opening_, opening);
     x.observe(flow_a_, q_pa - q_at);
     x.observe(flow_b_, q_pb - q_bt);
@@ -103,11 +95,12 @@ class ServoValve final : public ComponentBase<ServoValve> {
   }
 
  private:
+  // The flow of the edge from port `upstream` to port `downstream` at `opening`.
   template <class S>
-  S edge_flow(const S& upstream, const S& downstream, const S& opening) const {
-    return fluid_.restriction_flow(upstream, downstream, [&](const S& density) {
-      return regularized_turbulent_flow(S(upstream - downstream), S(cq_ * max_area_ * opening),
-                                        density, transition_);
+  S edge_flow(const Equations<S>& x, PortId upstream, PortId downstream, const S& opening) const {
+    return fluid_.restriction_flow(x.across(upstream), x.across(downstream), [&](const S& density) {
+      return regularized_turbulent_flow(pressure_drop(x, upstream, downstream),
+                                        S(cq_ * max_area_ * opening), density, transition_);
     });
   }
 

@@ -1,15 +1,14 @@
 #include <numbers>
 
 #include "components/hydraulic/turbulent_flow.hpp"
+#include "components/hydraulic/two_port.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
 
-// Sharp-edged orifice with a constant discharge coefficient and a laminar core.
-//   q = Cq A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4),  dp = p_a - p_b,  A = pi d^2 / 4
-// rho is constant: the textbook orifice, which with hydraulic.volume makes circuits of
-// constant fluid properties (closed forms, the framework benchmark bench/volume_chain).
-// hydraulic.orifice, check_valve and servo_valve take rho(p) from the fluid model.
+// Sharp-edged orifice; equations in kDescription (hpsim describe hydraulic.turbulent_orifice).
+// Its density is constant so that with hydraulic.volume it makes circuits of constant fluid
+// properties: closed forms, and the framework benchmark bench/volume_chain.
 class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
  public:
   static constexpr const char* kDescription =
@@ -37,10 +36,9 @@ class TurbulentOrifice final : public ComponentBase<TurbulentOrifice> {
 
   template <class S>
   void residual(Equations<S>& x) const {
-    const S dp = x.across(a_) - x.across(b_);
+    const S dp = pressure_drop(x, a_, b_);
     const S q = regularized_turbulent_flow(dp, cq_area_, density_, transition_pressure_);
-    x.add_through(a_, q);
-    x.add_through(b_, -q);
+    apply_flow(x, a_, b_, q);
     x.observe(flow_, q);
     x.observe(pressure_drop_, dp);
   }
