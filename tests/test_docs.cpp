@@ -37,6 +37,19 @@ TEST(Docs, EveryTypeDescribesItsEquationAndParameters) {
   }
 }
 
+TEST(Docs, ListShowsEachTypesWholeFirstSentence) {
+  EXPECT_EQ(first_sentence("Discrete PID controller (paper Eqs. 58-59), trapezoidal integral,\n"
+                           "derivative on the measurement. Output limits.\n  u = ..."),
+            "Discrete PID controller (paper Eqs. 58-59), trapezoidal integral, derivative on "
+            "the measurement.");
+  EXPECT_EQ(first_sentence("Tank at constant pressure.\n  p = p0"), "Tank at constant pressure.");
+  EXPECT_EQ(first_sentence("No full stop here\n\nNext paragraph."), "No full stop here");
+  for (const ComponentType* type : Registry::instance().all()) {
+    const std::string sentence = first_sentence(type->description);
+    EXPECT_TRUE(!sentence.empty() && sentence.back() == '.') << type->name << ": " << sentence;
+  }
+}
+
 TEST(Docs, EveryStartTheNetlistFormatNamesIsAccepted) {
   std::ifstream file(std::string(HPSIM_SOURCE_DIR) + "/docs/netlist-format.md");
   ASSERT_TRUE(file) << "docs/netlist-format.md is missing";
