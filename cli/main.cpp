@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <csignal>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string_view>
 
@@ -199,7 +201,72 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
   return 0;
 }
 
-int command_check(const std::string& model_path, const LoadOptions& options) {
+// The Jacobian's pattern as an SVG picture: a dot per entry, rows down, columns across,
+// the nets' rows and columns (the first num_nets) shaded.
+std::string jacobian_spy_svg(const hpsim::System& system) {
+  const int n = system.size();
+  const double cell = std::max(1.0, std::min(6.0, 900.0 / std::max(n, 1)));
+  const double side = cell * n;
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:.0f}\" height=\"{1:.0f}\">\n"
+      "<rect x=\"40\" y=\"30\" width=\"{2:.1f}\" height=\"{2:.1f}\" fill=\"white\" "
+      "stroke=\"#888\"/>\n"
+      "<rect x=\"40\" y=\"30\" width=\"{3:.1f}\" height=\"{3:.1f}\" fill=\"#eef3fb\"/>\n"
+      "<text x=\"40\" y=\"20\" font-family=\"Helvetica\" font-size=\"12\">{4}: {5} unknowns, "
+      "{6} Jacobian entries (shaded: the nets)</text>\n",
+      side + 60, side + 60, side, cell * system.num_nets(), system.model().name, n,
+      system.nonzeros());
+  const auto& starts = system.column_starts();
+  const auto& rows = system.row_indices();
+  for (int column = 0; column < n; ++column) {
+    for (auto k = starts[column]; k < starts[column + 1]; ++k) {
+      svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/>\n",
+                         40 + cell * column, 30 + cell * rows[k], cell, cell);
+    }
+  }
+  return svg + "</svg>\n";
+}
+
+// `check -v`: the flattened model, as Modelica tools show theirs.
+void print_assembled_system(const hpsim::Model& model, const hpsim::System& system) {
+  std::cout << fmt::format(
+      "\nunknowns ({}):\n| # | unknown | component | kind | unit | start | nominal |\n"
+      "|---:|---|---|---|---|---:|---:|\n",
+      system.size());
+  for (int i = 0; i < system.size(); ++i) {
+    const std::string owner = system.variable_owner(i);
+    std::cout << fmt::format("| {} | {} | {} | {} | {} | {:.6g} | {:.3g} |\n", i,
+                             system.variable_name(i), owner.empty() ? "(net)" : owner,
+                             system.differential()[i] > 0.5 ? "differential" : "algebraic",
+                             system.variable_unit(i), system.start_y()[i], system.nominal()[i]);
+  }
+  std::cout << fmt::format("\nequations ({}): row i is the equation of unknown i\n", system.size());
+  for (int i = 0; i < system.size(); ++i) {
+    const std::string owner = system.variable_owner(i);
+    std::cout << fmt::format(
+        "  {:>4}  {}{}\n", i, system.row_name(i),
+        owner.empty() ? " (the net's members' flows sum to zero)" : " (" + owner + ")");
+  }
+  std::cout << fmt::format("\nnets ({}):\n", system.num_nets());
+  for (int i = 0; i < system.num_nets(); ++i) {
+    std::cout << fmt::format("  {:>4}  {}: {}\n", i, hpsim::domain_info(system.net_domain(i)).name,
+                             system.variable_name(i));
+  }
+  std::map<std::string, int> subsystems;
+  for (const hpsim::ComponentInstance& instance : model.components) {
+    for (std::size_t dot = instance.name.find('.'); dot != std::string::npos;
+         dot = instance.name.find('.', dot + 1)) {
+      ++subsystems[instance.name.substr(0, dot)];
+    }
+  }
+  std::cout << fmt::format("\nsubsystem instances ({}):\n", subsystems.size());
+  for (const auto& [name, components] : subsystems) {
+    std::cout << fmt::format("  {} ({} components)\n", name, components);
+  }
+}
+
+int command_check(const std::string& model_path, const LoadOptions& options, bool verbose,
+                  const std::string& spy_path) {
   const hpsim::Model model = hpsim::load_model(model_path, options);
   const hpsim::System system(model);
   // A signal during the last steps of assembly must not end in "ok" and exit 0.
@@ -213,6 +280,8 @@ int command_check(const std::string& model_path, const LoadOptions& options) {
       model.name, model.components.size(), system.num_nets(), system.size(), differential,
       system.size() - differential, system.nonzeros(), system.num_zero_crossings(),
       system.sample_groups().size(), model.outputs.size());
+  if (verbose) print_assembled_system(model, system);
+  if (!spy_path.empty()) hpsim::write_file_atomically(spy_path, jacobian_spy_svg(system));
   return 0;
 }
 
@@ -575,6 +644,16 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  bool check_verbose = false;
+  std::string spy_path;
+  check->add_flag("-v,--verbose", check_verbose,
+                  "list every unknown, equation, net and subsystem instance");
+  check->add_option("--spy", spy_path, "draw the Jacobian's pattern (.svg)")
+      ->check([](const std::string& path) {
+        return std::filesystem::path(path).extension() == ".svg"
+                   ? std::string()
+                   : "the picture's name must end in .svg";
+      });
   add_plugin_option(check);
 
   CLI::App* graph =
@@ -734,7 +813,9 @@ int main(int argc, char** argv) {
       options.strict = strict;
       return command_run(model_path, output_path, options, quiet, metrics, metrics_from);
     }
-    if (check->parsed()) return command_check(model_path, make_options(settings, ""));
+    if (check->parsed()) {
+      return command_check(model_path, make_options(settings, ""), check_verbose, spy_path);
+    }
     if (graph->parsed()) {
       return command_graph(model_path, make_options(settings, ""), graph_output, graph_depth,
                            graph_within);

@@ -403,6 +403,14 @@ std::string System::variable_name(int index) const {
   return slot.instance->name + "." + slot.component->declaration().variables[local].name;
 }
 
+std::string System::variable_unit(int index) const {
+  const int slot_index = variable_slot_.at(index);
+  if (slot_index < 0) return std::string(domain_info(nets_[index].domain).across_unit);
+  const Slot& slot = slots_[slot_index];
+  const int local = index - slot.global_var[slot.layout.num_port_vars];
+  return slot.component->declaration().variables[local].unit;
+}
+
 std::string System::variable_owner(int index) const {
   const int slot_index = variable_slot_.at(index);
   return slot_index < 0 ? std::string() : slots_[slot_index].instance->name;

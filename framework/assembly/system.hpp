@@ -63,6 +63,10 @@ class System {
   const std::vector<double>& nominal() const { return nominal_; }
   // "pressure at [v1.a, o1.b]" or "body.x"; the component that owns it ("" for a net).
   std::string variable_name(int index) const;
+  // The SI unit of unknown `index`: a net's across unit, or the variable's declared one.
+  std::string variable_unit(int index) const;
+  // "balance of pressure at [v1.a, o1.b]" or "equation of body.x": what row `row` says.
+  std::string row_name(int row) const;
   // The domain of net `index` (index < num_nets()).
   Domain net_domain(int index) const { return nets_[index].domain; }
   // True for deflections the static-equilibrium solve may change.
@@ -245,7 +249,6 @@ class System {
   [[noreturn]] void component_failed(const Slot& slot, const char* stage, double t) const;
   // Finds the first non-finite local Jacobian entry (the slow path that names it).
   void locate_non_finite_jacobian(double t, double cj, const double* y, const double* yp);
-  std::string row_name(int row) const;
   LocalState local_state(const Slot& slot, double t);
   template <class D>
   void local_jacobian(std::size_t slot_index, double t, double cj, std::vector<D>& ys,

@@ -2,8 +2,8 @@
 // residual, and the column colouring of each component's local block.
 
 #include <algorithm>
-#include <random>
 #include <array>
+#include <random>
 
 #include "framework/assembly/system.hpp"
 #include "framework/core/interruption.hpp"
