@@ -1,0 +1,150 @@
+// Outputs: `outputs:`, and the references to a component's item, a subsystem's output or a
+// path into nested subsystems that outputs, observed inputs and trim targets make.
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "framework/core/domain.hpp"
+#include "framework/netlist/loader_detail.hpp"
+
+namespace hpsim::netlist_detail {
+
+void Loader::resolve_observed_inputs(Model& model) {
+  for (const auto& [index, entry] : observing_components_) {
+    ComponentInstance& instance = model.components[index];
+    for (const std::string& parameter : instance.component->declaration().observed_inputs) {
+      Output source =
+          resolve_output(parameter, entry[parameter],
+                         fmt::format("component '{}': parameter '{}'", instance.name, parameter));
+      if (source.component == index) {
+        fail(entry[parameter], fmt::format("component '{}': '{}' names the component itself",
+                                           instance.name, parameter));
+      }
+      instance.observed_inputs.push_back(std::move(source));
+    }
+  }
+}
+
+void Loader::load_outputs(const YAML::Node& node, Model& model) {
+  std::vector<std::pair<std::string, YAML::Node>> requests;
+  if (!node) {
+    for (std::size_t c = 0; c < model.components.size(); ++c) {
+      const ComponentInstance& instance = model.components[c];
+      const Declaration& declaration = instance.component->declaration();
+      for (std::size_t o = 0; o < declaration.observables.size(); ++o) {
+        model.outputs.push_back(Output{instance.name + "." + declaration.observables[o].name,
+                                       declaration.observables[o].unit, static_cast<int>(c),
+                                       OutputSource::kObservable, static_cast<int>(o),
+                                       instance.location});
+      }
+    }
+    return;
+  }
+  if (node.IsMap()) {
+    check_map_keys(node, "outputs");
+    for (auto it = node.begin(); it != node.end(); ++it)
+      requests.emplace_back(it->first.Scalar(), it->second);
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& element : node) {
+      if (!element.IsScalar()) fail(element, "an output must be 'component.name'");
+      requests.emplace_back(element.Scalar(), element);
+    }
+  } else {
+    fail(node, "'outputs:' must be a map {name: component.observable} or a list");
+  }
+  std::set<std::string> names;
+  for (const auto& [name, target] : requests) {
+    stop_if_interrupted(file_);
+    if (!names.insert(name).second) fail(target, fmt::format("duplicate output name '{}'", name));
+    model.outputs.push_back(resolve_output(name, target));
+  }
+}
+
+// "component.item" in this file, "instance.output" of a subsystem (its named output), or a
+// path into it ("front_left.damper.p_rebound").
+Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
+                              const std::string& role_text) const {
+  const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
+  if (!target.IsScalar()) fail(target, fmt::format("{} must name 'component.observable'", role));
+  const std::string text = target.Scalar();
+  const Scope* scope = &scope_;
+  std::string rest = text;
+  while (true) {
+    const std::size_t dot = rest.find('.');
+    if (dot == std::string::npos) {
+      fail(target, fmt::format("{}: '{}' is not of the form 'component.name'", role, text));
+    }
+    const std::string head = rest.substr(0, dot);
+    const std::string tail = rest.substr(dot + 1);
+    if (auto local = scope->components.find(head); local != scope->components.end()) {
+      return component_output(name, local->second, tail, target, role);
+    }
+    auto sub = scope->subsystems.find(head);
+    if (sub == scope->subsystems.end()) {
+      fail(target, fmt::format("{}: unknown component '{}' in '{}'", role, head, text));
+    }
+    const Scope& inner = *sub->second;
+    // The last name of a path is one of the subsystem's outputs, even where a component
+    // inside it has the same name ("controller.command" of a subsystem whose output
+    // `command` is its component `command`'s signal).
+    if (tail.find('.') == std::string::npos) {
+      auto found = inner.outputs.find(tail);
+      if (found == inner.outputs.end()) {
+        std::vector<std::string> available;
+        for (const auto& [output_name, output] : inner.outputs) available.push_back(output_name);
+        const std::string component_note =
+            inner.components.count(tail) > 0
+                ? fmt::format(" ('{}' is one of its components: name one of its items, '{}.{}.x')",
+                              tail, head, tail)
+                : "";
+        fail(target, fmt::format("{}: subsystem '{}' ({}) has no output '{}'{} (outputs: {})", role,
+                                 head, inner.file, tail, component_note, join(available)));
+      }
+      Output output = found->second;
+      output.name = name;
+      output.location = where(target);
+      return output;
+    }
+    scope = &inner;
+    rest = tail;
+  }
+}
+
+Output Loader::component_output(const std::string& name, int index, const std::string& item,
+                                const YAML::Node& target, const std::string& role_text) const {
+  const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
+  const Model& model = context_.model;
+  const Declaration& declaration = model.components[index].component->declaration();
+  Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
+  if (int o = declaration.find_observable(item); o >= 0) {
+    output.index = o;
+    output.unit = declaration.observables[o].unit;
+  } else if (int p = declaration.find_port(item); p >= 0) {
+    output.source = OutputSource::kAcross;
+    output.index = p;
+    const PortSpec& spec = declaration.ports[p];
+    output.unit =
+        spec.domain == Domain::kSignal ? "1" : std::string(domain_info(spec.domain).across_unit);
+  } else if (int v = declaration.find_variable(item); v >= 0) {
+    output.source = OutputSource::kVariable;
+    output.index = v;
+    output.unit = declaration.variables[v].unit;
+  } else {
+    std::vector<std::string> available;
+    for (const auto& spec : declaration.observables) available.push_back(spec.name);
+    for (const auto& spec : declaration.ports) available.push_back(spec.name);
+    for (const auto& spec : declaration.variables) available.push_back(spec.name);
+    fail(target, fmt::format("{}: component '{}' ({}) has no observable, port or "
+                             "variable '{}' (available: {})",
+                             role, model.components[index].name, model.components[index].type->name,
+                             item, join(available)));
+  }
+  return output;
+}
+
+}  // namespace hpsim::netlist_detail
