@@ -68,6 +68,8 @@ bool is_word(const std::string& text);
 class Loader;
 // Reads a component's parameters from its netlist entry (components.cpp).
 class NetlistParameterReader;
+// A `simulation:` setting as the table of settings reads it (simulation_settings.cpp).
+class SimulationSettingValue;
 
 // Text and location of a value, from the netlist or from --set.
 struct ValueSource {
@@ -246,6 +248,7 @@ class Loader {
 
  private:
   friend class NetlistParameterReader;
+  friend class SimulationSettingValue;
 
   // yaml_source.cpp
   void check_map_keys(const YAML::Node& map, const std::string& what);

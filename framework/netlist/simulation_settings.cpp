@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "framework/netlist/loader_detail.hpp"
@@ -19,6 +21,150 @@ double Loader::real_setting(const YAML::Node& node, const std::string& key,
   return value_in_unit(value_source(value), fmt::format("simulation '{}'", key), unit);
 }
 
+// A setting of `simulation:` as the parsers of kSimulationSettings read it: its value, read
+// and reported through the loader.
+class SimulationSettingValue {
+ public:
+  SimulationSettingValue(Loader& loader, const YAML::Node& section, std::string key,
+                         const YAML::Node& value)
+      : loader_(loader), section_(section), key_(std::move(key)), value_(value) {}
+
+  const std::string& key() const { return key_; }
+  // In SI, checked to have the dimension of `unit`.
+  double real(const std::string& unit) const { return loader_.real_setting(section_, key_, unit); }
+  // The same, refused unless it is > 0.
+  double positive(const std::string& unit) const {
+    const double value = real(unit);
+    if (!(value > 0)) fail(fmt::format("{} must be > 0", key_));
+    return value;
+  }
+  // A whole number, at least `lowest`.
+  long long integer(long long lowest) const {
+    return loader_.integer_setting(section_, key_, lowest);
+  }
+  bool is_scalar() const { return value_.IsScalar(); }
+  // The text of a word setting: "klu", "error".
+  std::string word() const { return value_.Scalar(); }
+  [[noreturn]] void fail(const std::string& message) const { loader_.fail(value_, message); }
+
+ private:
+  Loader& loader_;
+  const YAML::Node& section_;  // the `simulation:` map
+  std::string key_;
+  YAML::Node value_;
+};
+
+namespace {
+
+// Reads one setting's value into `settings`, or fails at it.
+using SimulationSettingParser = void (*)(const SimulationSettingValue& value,
+                                         SimulationSettings& settings);
+
+struct SimulationSetting {
+  std::string_view key;
+  SimulationSettingParser parse;
+};
+
+// rtol and atol: a fraction, in (0, 1).
+double tolerance(const SimulationSettingValue& value) {
+  const double tolerance = value.real("1");
+  if (!(tolerance > 0 && tolerance < 1))
+    value.fail(fmt::format("{} must be in (0, 1)", value.key()));
+  return tolerance;
+}
+
+// Every key of `simulation:`, in the order the message about an unknown key lists them.
+const SimulationSetting kSimulationSettings[] = {
+    {"t_start", [](const SimulationSettingValue& value,
+                   SimulationSettings& settings) { settings.t_start = value.real("s"); }},
+    {"t_end", [](const SimulationSettingValue& value,
+                 SimulationSettings& settings) { settings.t_end = value.real("s"); }},
+    {"output_interval",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.output_interval = value.positive("s");
+     }},
+    {"rtol", [](const SimulationSettingValue& value,
+                SimulationSettings& settings) { settings.rtol = tolerance(value); }},
+    {"atol", [](const SimulationSettingValue& value,
+                SimulationSettings& settings) { settings.atol = tolerance(value); }},
+    {"max_step", [](const SimulationSettingValue& value,
+                    SimulationSettings& settings) { settings.max_step = value.positive("s"); }},
+    {"initial_step",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.initial_step = value.positive("s");
+     }},
+    {"max_wall", [](const SimulationSettingValue& value,
+                    SimulationSettings& settings) { settings.max_wall = value.positive("s"); }},
+    {"max_steps", [](const SimulationSettingValue& value,
+                     SimulationSettings& settings) { settings.max_steps = value.integer(1); }},
+    {"max_rows",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.max_rows = static_cast<double>(value.integer(1));
+     }},
+    {"on_violation",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       const std::string policy = value.is_scalar() ? value.word() : "";
+       if (policy != "warn" && policy != "error") {
+         value.fail(
+             fmt::format("on_violation must be 'warn' (report each variable that leaves its "
+                         "physical range, and go on) or 'error' (stop the run there){}",
+                         policy.empty() ? "" : fmt::format(", not '{}'", shown(policy))));
+       }
+       settings.on_violation = policy == "error" ? ViolationPolicy::kError : ViolationPolicy::kWarn;
+     }},
+    {"linear_solver",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.linear_solver = value.word();
+       if (settings.linear_solver != "auto" && settings.linear_solver != "klu" &&
+           settings.linear_solver != "dense") {
+         value.fail("linear_solver must be auto, klu or dense");
+       }
+     }},
+    {"klu_ordering",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       static const std::vector<std::string> kOrderings = {"amd", "colamd", "natural"};
+       const auto found = std::find(kOrderings.begin(), kOrderings.end(), value.word());
+       if (found == kOrderings.end()) value.fail("klu_ordering must be amd, colamd or natural");
+       settings.klu_ordering = static_cast<int>(found - kOrderings.begin());
+     }},
+    {"start",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       const std::string start = value.word();
+       if (start != "given" && start != "equilibrium" && start != "settle") {
+         value.fail(
+             "start must be 'given' (start values as declared), 'equilibrium' "
+             "(solve the deflections for static equilibrium first) or 'settle' "
+             "(a damped run at frozen time first)");
+       }
+       settings.start_at_equilibrium = start == "equilibrium";
+       settings.start_settled = start == "settle";
+     }},
+    {"settle_time",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.settle_time = value.positive("s");
+     }},
+    {"settle_damping",
+     [](const SimulationSettingValue& value, SimulationSettings& settings) {
+       settings.settle_damping = value.positive("N*s/m");
+     }},
+};
+
+const SimulationSetting* find_simulation_setting(std::string_view key) {
+  for (const SimulationSetting& setting : kSimulationSettings) {
+    if (setting.key == key) return &setting;
+  }
+  return nullptr;
+}
+
+// "t_start, t_end, ...": the keys the message about an unknown one names.
+std::string simulation_setting_names() {
+  std::vector<std::string> names;
+  for (const SimulationSetting& setting : kSimulationSettings) names.emplace_back(setting.key);
+  return join(names);
+}
+
+}  // namespace
+
 void Loader::load_simulation(const YAML::Node& node, Model& model) {
   SimulationSettings& settings = model.settings;
   if (node) {
@@ -26,77 +172,12 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
     check_map_keys(node, "simulation");
     for (auto it = node.begin(); it != node.end(); ++it) {
       const std::string key = it->first.Scalar();
-      if (key == "t_start") {
-        settings.t_start = real_setting(node, key, "s");
-      } else if (key == "t_end") {
-        settings.t_end = real_setting(node, key, "s");
-      } else if (key == "output_interval") {
-        settings.output_interval = real_setting(node, key, "s");
-        if (!(settings.output_interval > 0)) fail(it->second, "output_interval must be > 0");
-      } else if (key == "rtol" || key == "atol") {
-        const double tolerance = real_setting(node, key, "1");
-        if (!(tolerance > 0 && tolerance < 1))
-          fail(it->second, fmt::format("{} must be in (0, 1)", key));
-        (key == "rtol" ? settings.rtol : settings.atol) = tolerance;
-      } else if (key == "max_wall") {
-        settings.max_wall = real_setting(node, key, "s");
-        if (!(settings.max_wall > 0)) fail(it->second, "max_wall must be > 0");
-      } else if (key == "max_step") {
-        settings.max_step = real_setting(node, key, "s");
-        if (!(settings.max_step > 0)) fail(it->second, "max_step must be > 0");
-      } else if (key == "initial_step") {
-        settings.initial_step = real_setting(node, key, "s");
-        if (!(settings.initial_step > 0)) fail(it->second, "initial_step must be > 0");
-      } else if (key == "max_steps") {
-        settings.max_steps = integer_setting(node, key, 1);
-      } else if (key == "max_rows") {
-        settings.max_rows = static_cast<double>(integer_setting(node, key, 1));
-      } else if (key == "on_violation") {
-        const std::string policy = it->second.IsScalar() ? it->second.Scalar() : "";
-        if (policy != "warn" && policy != "error") {
-          fail(it->second,
-               fmt::format("on_violation must be 'warn' (report each variable that leaves its "
-                           "physical range, and go on) or 'error' (stop the run there){}",
-                           policy.empty() ? "" : fmt::format(", not '{}'", shown(policy))));
-        }
-        settings.on_violation =
-            policy == "error" ? ViolationPolicy::kError : ViolationPolicy::kWarn;
-      } else if (key == "start") {
-        const std::string start = it->second.Scalar();
-        if (start != "given" && start != "equilibrium" && start != "settle") {
-          fail(it->second,
-               "start must be 'given' (start values as declared), 'equilibrium' "
-               "(solve the deflections for static equilibrium first) or 'settle' "
-               "(a damped run at frozen time first)");
-        }
-        settings.start_at_equilibrium = start == "equilibrium";
-        settings.start_settled = start == "settle";
-      } else if (key == "settle_time") {
-        settings.settle_time = real_setting(node, key, "s");
-        if (!(settings.settle_time > 0)) fail(it->second, "settle_time must be > 0");
-      } else if (key == "settle_damping") {
-        settings.settle_damping = real_setting(node, key, "N*s/m");
-        if (!(settings.settle_damping > 0)) fail(it->second, "settle_damping must be > 0");
-      } else if (key == "linear_solver") {
-        settings.linear_solver = it->second.Scalar();
-        if (settings.linear_solver != "auto" && settings.linear_solver != "klu" &&
-            settings.linear_solver != "dense") {
-          fail(it->second, "linear_solver must be auto, klu or dense");
-        }
-      } else if (key == "klu_ordering") {
-        static const std::vector<std::string> kOrderings = {"amd", "colamd", "natural"};
-        const auto found = std::find(kOrderings.begin(), kOrderings.end(), it->second.Scalar());
-        if (found == kOrderings.end())
-          fail(it->second, "klu_ordering must be amd, colamd or natural");
-        settings.klu_ordering = static_cast<int>(found - kOrderings.begin());
-      } else {
-        fail(it->first,
-             fmt::format("unknown simulation setting '{}' (known: t_start, t_end, "
-                         "output_interval, rtol, atol, max_step, initial_step, max_wall, "
-                         "max_steps, max_rows, on_violation, linear_solver, klu_ordering, start, "
-                         "settle_time, settle_damping)",
-                         key));
+      const SimulationSetting* setting = find_simulation_setting(key);
+      if (setting == nullptr) {
+        fail(it->first, fmt::format("unknown simulation setting '{}' (known: {})", key,
+                                    simulation_setting_names()));
       }
+      setting->parse(SimulationSettingValue(*this, node, key, it->second), settings);
     }
   }
   if (options_.t_end) settings.t_end = *options_.t_end;
