@@ -240,52 +240,57 @@ void Loader::load_components(const YAML::Node& node, Model& model) {
     check_map_keys(entry, fmt::format("component '{}'", name));
     if (entry["subsystem"]) {
       instantiate_subsystem(name, it->first, entry);
-      continue;
+    } else {
+      load_component(name, it->first, entry, model);
     }
-    const YAML::Node type_node = entry["type"];
-    if (!type_node || !type_node.IsScalar()) {
-      fail(entry, fmt::format("component '{}' has no 'type:' (see `hpsim list`) nor "
-                              "'subsystem:' (a netlist file)",
-                              name));
-    }
-    const std::string type_name = type_node.Scalar();
-    const ComponentType* type = Registry::instance().find(type_name);
-    if (type == nullptr) {
-      fail(type_node, fmt::format("component '{}': unknown component type '{}' (see `hpsim list`)",
-                                  name, type_name));
-    }
-    const std::string qualified = prefix_ + name;
-    NetlistParameterReader reader(*this, model, qualified, type_name, entry);
-    ComponentInstance instance{qualified, type, nullptr, where(it->first), {}};
-    try {
-      instance.component = construct_component(*type, reader);
-    } catch (const ModelError& error) {
-      // A misspelt parameter first shows up as a missing required one: name it too. (Only
-      // then: which parameters exist can depend on others, a valve's `law` for one.)
-      const bool missing = error.message().find("missing required parameter") != std::string::npos;
-      throw ModelError(error.where(),
-                       error.message() + (missing ? unknown_parameters_note(entry, *type) : ""));
-    } catch (const InterruptedError&) {
-      throw;
-    } catch (const std::exception& error) {
-      fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
-    }
-    const Declaration& declaration = instance.component->declaration();
-    std::vector<std::string> known;
-    for (const auto& spec : declaration.parameters) known.push_back(spec.name);
-    for (auto key = entry.begin(); key != entry.end(); ++key) {
-      const std::string parameter = key->first.Scalar();
-      if (parameter == "type") continue;
-      if (declaration.find_parameter(parameter) < 0) {
-        fail(key->first, fmt::format("component '{}' ({}): unknown parameter '{}' (parameters: {})",
-                                     name, type_name, parameter, join(known)));
-      }
-    }
-    scope_.components[name] = static_cast<int>(model.components.size());
-    if (!declaration.observed_inputs.empty())
-      observing_components_.emplace_back(static_cast<int>(model.components.size()), entry);
-    model.components.push_back(std::move(instance));
   }
+}
+
+void Loader::load_component(const std::string& name, const YAML::Node& name_node,
+                            const YAML::Node& entry, Model& model) {
+  const YAML::Node type_node = entry["type"];
+  if (!type_node || !type_node.IsScalar()) {
+    fail(entry, fmt::format("component '{}' has no 'type:' (see `hpsim list`) nor "
+                            "'subsystem:' (a netlist file)",
+                            name));
+  }
+  const std::string type_name = type_node.Scalar();
+  const ComponentType* type = Registry::instance().find(type_name);
+  if (type == nullptr) {
+    fail(type_node, fmt::format("component '{}': unknown component type '{}' (see `hpsim list`)",
+                                name, type_name));
+  }
+  const std::string qualified = prefix_ + name;
+  NetlistParameterReader reader(*this, model, qualified, type_name, entry);
+  ComponentInstance instance{qualified, type, nullptr, where(name_node), {}};
+  try {
+    instance.component = construct_component(*type, reader);
+  } catch (const ModelError& error) {
+    // A misspelt parameter first shows up as a missing required one: name it too. (Only
+    // then: which parameters exist can depend on others, a valve's `law` for one.)
+    const bool missing = error.message().find("missing required parameter") != std::string::npos;
+    throw ModelError(error.where(),
+                     error.message() + (missing ? unknown_parameters_note(entry, *type) : ""));
+  } catch (const InterruptedError&) {
+    throw;
+  } catch (const std::exception& error) {
+    fail(entry, fmt::format("component '{}' ({}): {}", name, type_name, error.what()));
+  }
+  const Declaration& declaration = instance.component->declaration();
+  std::vector<std::string> known;
+  for (const auto& spec : declaration.parameters) known.push_back(spec.name);
+  for (auto key = entry.begin(); key != entry.end(); ++key) {
+    const std::string parameter = key->first.Scalar();
+    if (parameter == "type") continue;
+    if (declaration.find_parameter(parameter) < 0) {
+      fail(key->first, fmt::format("component '{}' ({}): unknown parameter '{}' (parameters: {})",
+                                   name, type_name, parameter, join(known)));
+    }
+  }
+  scope_.components[name] = static_cast<int>(model.components.size());
+  if (!declaration.observed_inputs.empty())
+    observing_components_.emplace_back(static_cast<int>(model.components.size()), entry);
+  model.components.push_back(std::move(instance));
 }
 
 std::string Loader::unknown_parameters_note(const YAML::Node& entry, const ComponentType& type) {

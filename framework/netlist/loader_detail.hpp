@@ -270,6 +270,10 @@ class Loader {
   // components.cpp
   void load_plugins(const YAML::Node& node);
   void load_components(const YAML::Node& node, Model& model);
+  // A component entry with a `type:`, named at `name_node`: its type looked up, its
+  // parameters read and checked, and the instance built from them added to the model.
+  void load_component(const std::string& name, const YAML::Node& name_node, const YAML::Node& entry,
+                      Model& model);
   // "" or a note naming the keys of a component's entry that its type does not declare.
   std::string unknown_parameters_note(const YAML::Node& entry, const ComponentType& type);
 
