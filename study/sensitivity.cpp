@@ -16,6 +16,7 @@
 #include "framework/analysis/metrics.hpp"
 #include "framework/core/expression.hpp"
 #include "framework/core/units.hpp"
+#include "framework/io/csv_table.hpp"
 #include "framework/netlist/netlist.hpp"
 #include "study/study_detail.hpp"
 
@@ -391,14 +392,6 @@ void read_sensitivity(const YAML::Node& root, const std::string& path, Study& st
 
 namespace {
 
-// A CSV field: quoted when it holds a comma, a quote or a line break.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::string exact(double value) { return std::isfinite(value) ? format_value(value) : "n/a"; }
 std::string brief(double value) {
   return std::isfinite(value) ? fmt::format("{:.4g}", value) : "n/a";
@@ -489,7 +482,7 @@ std::pair<std::string, std::string> sensitivity_summary(const Study& study,
       const Perturbation& perturbation = perturbations[p];
       const Effect e = effect(p, m);
       csv += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", study.metrics[m].name, unit,
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", study.metrics[m].name, csv_field(unit),
           perturbation.name, csv_field(perturbation.nominal_text), csv_field(perturbation.low_text),
           csv_field(perturbation.high_text), exact(e.baseline), exact(e.low), exact(e.high),
           exact(e.change_low()), exact(e.change_high()), exact(e.percent(e.change_low())),

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -23,6 +22,7 @@
 #include "framework/core/interruption.hpp"
 #include "framework/core/units.hpp"
 #include "framework/core/yaml_text.hpp"
+#include "framework/io/csv_table.hpp"
 #include "framework/io/output_file.hpp"
 #include "framework/io/recorder.hpp"
 #include "framework/netlist/netlist.hpp"
@@ -717,7 +717,8 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
       const double value = compute(metric, model, memory, study.metrics_from);
       result.values.push_back(value);
       result.units.push_back(metric_unit(metric, model));
-      text += fmt::format("{},{},{}\n", metric.name, result.units.back(), format_value(value));
+      text += fmt::format("{},{},{}\n", csv_field(metric.name), csv_field(result.units.back()),
+                          format_value(value));
     }
     write_file_atomically((folder / "metrics.csv").string(), text);
     result.ok = true;
@@ -761,16 +762,6 @@ CaseResult damaged(const std::filesystem::path& file, int line, const std::strin
 // Every file hpsim writes ends in a newline; one that does not was cut short.
 bool complete(const std::string& text) { return !text.empty() && text.back() == '\n'; }
 
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) {
-    fields.push_back(line.substr(start, comma - start));
-  }
-  fields.push_back(line.substr(start));
-  return fields;
-}
-
 }  // namespace
 
 std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_case,
@@ -788,25 +779,24 @@ std::optional<CaseResult> read_case(const Study& study, const StudyCase& study_c
   if (!text) return std::nullopt;
   if (!complete(*text)) return damaged(file, 0, kCutShort);
   std::istringstream lines(*text);
-  std::string line;
-  std::getline(lines, line);
-  if (line != "metric,unit,value") {
-    return damaged(file, 1, fmt::format("the header is '{}', expected 'metric,unit,value'", line));
+  CsvReader reader(lines);
+  CsvRow row;
+  const std::vector<std::string> header = {"metric", "unit", "value"};
+  if (!reader.next(row) || row.fields != header) {
+    return damaged(file, 1,
+                   fmt::format("the header is '{}', expected 'metric,unit,value'", row.text));
   }
   std::map<std::string, std::pair<std::string, double>> by_name;
-  for (int number = 2; std::getline(lines, line); ++number) {
-    const std::vector<std::string> fields = fields_of(line);
-    if (fields.size() != 3) {
-      return damaged(file, number, fmt::format("'{}' is not 'metric,unit,value'", line));
+  while (reader.next(row)) {
+    if (row.fields.size() != 3) {
+      return damaged(file, row.line, fmt::format("'{}' is not 'metric,unit,value'", row.text));
     }
-    const std::string& value = fields[2];
-    char* end = nullptr;
-    const double number_value = std::strtod(value.c_str(), &end);
-    if (value.empty() || end != value.c_str() + value.size()) {
-      return damaged(file, number, fmt::format("the value '{}' is not a number", value));
+    const std::optional<double> value = csv_number(row.fields[2]);
+    if (!value) {
+      return damaged(file, row.line, fmt::format("the value '{}' is not a number", row.fields[2]));
     }
-    if (!by_name.emplace(fields[0], std::pair{fields[1], number_value}).second) {
-      return damaged(file, number, fmt::format("metric '{}' appears twice", fields[0]));
+    if (!by_name.emplace(row.fields[0], std::pair{row.fields[1], *value}).second) {
+      return damaged(file, row.line, fmt::format("metric '{}' appears twice", row.fields[0]));
     }
   }
   CaseResult result;
@@ -955,7 +945,7 @@ std::pair<std::string, std::string> comparison_summary(const Study& study,
   }
   csv += "\n";
   for (std::size_t m = 0; m < metrics; ++m) {
-    csv += fmt::format("{},{}", study.metrics[m].name, units[m]);
+    csv += fmt::format("{},{}", study.metrics[m].name, csv_field(units[m]));
     for (int point = 0; point < study.points(); ++point) {
       for (int v = 0; v < variants; ++v) csv += fmt::format(",{}", shown(value(point, v, m)));
       for (int v = 0; v < variants; ++v) {

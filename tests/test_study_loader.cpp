@@ -209,6 +209,16 @@ TEST_F(CaseResults, ACompleteMetricsFileIsRead) {
   EXPECT_TRUE(std::isnan(result->values.at(1)));
 }
 
+// Units are written by csv_field(): one with a comma is quoted, and reads back whole.
+TEST_F(CaseResults, AQuotedUnitIsReadWhole) {
+  const auto result =
+      read_with("metrics.csv", "metric,unit,value\nx_rms,\"N,m\",0.5\nx_max,m,0.7\n");
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->ok) << result->error;
+  EXPECT_EQ(result->units.at(0), "N,m");
+  EXPECT_EQ(result->values.at(0), 0.5);
+}
+
 // A killed run or a full disk: the case must run again (its result is not ok), and what
 // is wrong is named by file and line; never an exception.
 TEST_F(CaseResults, ADamagedMetricsFileIsNamedByFileAndLine) {

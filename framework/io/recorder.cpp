@@ -3,17 +3,9 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
-namespace hpsim {
+#include "framework/io/csv_table.hpp"
 
-namespace {
-// CSV-quotes a field that needs it.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-}  // namespace
+namespace hpsim {
 
 std::string CsvRecorder::units_path(const std::string& csv_path) {
   const std::string suffix = ".csv";
