@@ -18,6 +18,7 @@
 #include "framework/core/units.hpp"
 #include "framework/io/csv_table.hpp"
 #include "framework/netlist/netlist.hpp"
+#include "study/case_metrics.hpp"
 #include "study/study_detail.hpp"
 
 namespace hpsim::study_detail {

@@ -15,9 +15,6 @@
 #include <stdexcept>
 #include <unordered_set>
 
-#include "framework/analysis/comfort.hpp"
-#include "framework/analysis/damper_loop.hpp"
-#include "framework/analysis/metrics.hpp"
 #include "framework/assembly/system.hpp"
 #include "framework/core/interruption.hpp"
 #include "framework/core/units.hpp"
@@ -27,6 +24,7 @@
 #include "framework/io/recorder.hpp"
 #include "framework/netlist/netlist.hpp"
 #include "solvers/simulator.hpp"
+#include "study/case_metrics.hpp"
 #include "study/study_detail.hpp"
 
 namespace hpsim {
@@ -197,123 +195,6 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const s
     lists.emplace_back(key, values);
   }
   return lists;
-}
-
-double time_step(const std::vector<double>& times) {
-  return times.size() > 1 ? (times.back() - times.front()) / static_cast<double>(times.size() - 1)
-                          : 1.0;
-}
-
-int column_of(const Model& model, const std::string& name) {
-  for (std::size_t i = 0; i < model.outputs.size(); ++i) {
-    if (model.outputs[i].name == name) return static_cast<int>(i);
-  }
-  std::string known;
-  for (const Output& output : model.outputs) known += (known.empty() ? "" : ", ") + output.name;
-  throw std::runtime_error(
-      fmt::format("the model records no output '{}' (outputs: {})", name, known));
-}
-
-bool is_weighted(const std::string& statistic) {
-  return statistic == "wk_rms" || statistic == "wd_rms" || statistic == "wk_vdv" ||
-         statistic == "wd_vdv";
-}
-
-Weighting weighting_of(const std::string& statistic) {
-  return statistic[1] == 'k' ? Weighting::kWk : Weighting::kWd;
-}
-
-}  // namespace
-
-std::string study_detail::metric_problem(const MetricSpec& metric, const Model& model) {
-  try {
-    (void)column_of(model, metric.output);
-    if (metric.statistic.rfind("loop_", 0) == 0) {
-      (void)column_of(model, "displacement");
-      (void)column_of(model, "velocity");
-    }
-    if (is_weighted(metric.statistic))
-      check_weighting_interval(weighting_of(metric.statistic), model.settings.output_interval);
-  } catch (const std::exception& error) {
-    return fmt::format("metric '{}': {}", metric.name, error.what());
-  }
-  return "";
-}
-
-namespace {
-
-// What can be known to fail before the run: a window after its end, an output the model
-// does not record, an output interval too coarse for a weighting.
-void check_metrics_before_run(const Study& study, const Model& model) {
-  check_metrics_window(study.metrics_from, model.settings.t_end, "metrics_from");
-  for (const MetricSpec& metric : study.metrics) {
-    const std::string problem = study_detail::metric_problem(metric, model);
-    if (!problem.empty()) throw std::invalid_argument(problem);
-  }
-}
-
-double compute(const MetricSpec& metric, const Model& model, const MemoryRecorder& recorder,
-               double from) {
-  std::vector<double> times, values;
-  const int column = column_of(model, metric.output);
-  for (std::size_t i = 0; i < recorder.times.size(); ++i) {
-    if (recorder.times[i] < from - 1e-12) continue;
-    times.push_back(recorder.times[i]);
-    values.push_back(recorder.rows[i][column]);
-  }
-  if (values.empty()) throw std::runtime_error("no samples after metrics_from");
-  const std::string& stat = metric.statistic;
-  if (stat.rfind("loop_", 0) == 0) {
-    const DamperLoopMetrics loop =
-        analyze_damper_loop(recorder.times, recorder.column(column_of(model, "displacement")),
-                            recorder.column(column_of(model, "velocity")), recorder.column(column),
-                            metric.period, metric.velocity);
-    const std::map<std::string, std::optional<double>> loop_values = {
-        {"loop_energy", loop.energy_per_cycle},
-        {"loop_force_mode1", loop.force_mode1},
-        {"loop_force_mode2", loop.force_mode2},
-        {"loop_force_mode3", loop.force_mode3},
-        {"loop_force_mode4", loop.force_mode4},
-        {"loop_hysteresis_rebound", loop.rebound_hysteresis},
-        {"loop_hysteresis_compression", loop.compression_hysteresis}};
-    const std::optional<double> value = loop_values.at(stat);
-    if (!value)
-      throw std::runtime_error(fmt::format("{}: the loop does not reach that branch", stat));
-    return *value;
-  }
-  const double dt = time_step(times);
-  if (is_weighted(stat)) {
-    // With one sample there is no interval to weight at.
-    if (values.size() < 2) {
-      throw std::runtime_error(
-          fmt::format("{} needs at least two samples after metrics_from", stat));
-    }
-    const std::vector<double> weighted = apply_weighting(weighting_of(stat), values, dt);
-    if (stat.ends_with("vdv")) return vibration_dose_value(weighted, dt);
-    double sum = 0.0;
-    for (double v : weighted) sum += v * v;
-    return std::sqrt(sum / static_cast<double>(weighted.size()));
-  }
-  double sum = 0.0, squares = 0.0, lowest = INFINITY, highest = -INFINITY;
-  for (double v : values) {
-    sum += v;
-    squares += v * v;
-    lowest = std::min(lowest, v);
-    highest = std::max(highest, v);
-  }
-  const double n = static_cast<double>(values.size());
-  if (stat == "rms") return std::sqrt(squares / n);
-  if (stat == "mean") return sum / n;
-  if (stat == "min") return lowest;
-  if (stat == "max") return highest;
-  return highest - lowest;
-}
-
-std::string metric_unit(const MetricSpec& metric, const Model& model) {
-  if (metric.statistic.ends_with("vdv")) return "m/s^1.75";
-  if (metric.statistic == "loop_energy") return "J";
-  if (metric.statistic.rfind("loop_", 0) == 0) return "N";
-  return model.outputs[column_of(model, metric.output)].unit;
 }
 
 // The product, or std::nullopt when it does not fit in std::size_t.
@@ -687,22 +568,11 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
     if (study.max_wall > 0.0) options.max_wall = study.max_wall;
     options.strict = study.strict;
     const Model model = load_model(study.model_path(study.variants[study_case.variant]), options);
-    check_metrics_before_run(study, model);
+    study_detail::check_metrics_before_run(study, model);
     System system(model);
     CsvRecorder csv((folder / "result.csv").string(), model.outputs);
-    struct Both final : OutputSink {
-      OutputSink* first;
-      MemoryRecorder* second;
-      void record(double t, std::span<const double> values) override {
-        first->record(t, values);
-        second->record(t, values);
-      }
-    };
-    MemoryRecorder memory;
-    Both both;
-    both.first = &csv;
-    both.second = &memory;
-    const SolverStatistics statistics = simulate(system, model.settings, both);
+    study_detail::CaseMetrics metrics(study, model, &csv);
+    const SolverStatistics statistics = simulate(system, model.settings, metrics);
     csv.commit();
     result.warnings = summarize_warnings(statistics);
     // Written before metrics.csv, which is what marks the case complete.
@@ -713,12 +583,11 @@ CaseResult run_case(const Study& study, const StudyCase& study_case, const std::
                             fmt::format("{}\n", fmt::join(result.warnings, "\n")));
     }
     std::string text = "metric,unit,value\n";
-    for (const MetricSpec& metric : study.metrics) {
-      const double value = compute(metric, model, memory, study.metrics_from);
-      result.values.push_back(value);
-      result.units.push_back(metric_unit(metric, model));
-      text += fmt::format("{},{},{}\n", csv_field(metric.name), csv_field(result.units.back()),
-                          format_value(value));
+    for (std::size_t m = 0; m < study.metrics.size(); ++m) {
+      result.values.push_back(metrics.value(m));
+      result.units.push_back(metrics.unit(m));
+      text += fmt::format("{},{},{}\n", csv_field(study.metrics[m].name),
+                          csv_field(result.units.back()), format_value(result.values.back()));
     }
     write_file_atomically((folder / "metrics.csv").string(), text);
     result.ok = true;

@@ -34,11 +34,6 @@ std::string format_value(double value);
 // A summary cell: the value, or n/a for NaN.
 std::string shown(double value);
 
-// What can be known to be wrong with `metric` before `model` runs, as "metric 'name':
-// ...": an output the model does not record, a loop statistic without the rig's
-// displacement and velocity, an output interval too coarse for a weighting; "" if nothing.
-std::string metric_problem(const MetricSpec& metric, const Model& model);
-
 // A sensitivity study's model, set and parameters from its file (study.cpp reads the
 // rest: name, metrics, settings).
 void read_sensitivity(const YAML::Node& root, const std::string& path, Study& study);

@@ -7,6 +7,10 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "framework/analysis/damper_loop.hpp"
 #include "framework/assembly/system.hpp"
@@ -247,6 +251,74 @@ simulation: {{t_end: 4 s, output_interval: 0.25 ms, rtol: 1e-8}}
     EXPECT_NEAR(*loop.compression_hysteresis, width, 0.01 * width) << gradient;
     EXPECT_GT(width, 2.0 * previous) << gradient;
     previous = width;
+  }
+}
+
+// A sampled loop: z = A sin(w t), v = dz/dt, F = k z + c v (an ellipse in F-V).
+struct SampledLoop {
+  std::vector<double> time, displacement, velocity, force;
+};
+
+SampledLoop sampled_loop(std::size_t samples, double dt) {
+  const double amplitude = 0.025, omega = 2.0 * std::numbers::pi * 3.0;
+  SampledLoop loop;
+  for (std::size_t i = 0; i < samples; ++i) {
+    const double t = 0.1 + static_cast<double>(i) * dt;
+    loop.time.push_back(t);
+    loop.displacement.push_back(amplitude * std::sin(omega * t));
+    loop.velocity.push_back(amplitude * omega * std::cos(omega * t));
+    loop.force.push_back(2e4 * loop.displacement.back() + 3e3 * loop.velocity.back());
+  }
+  return loop;
+}
+
+DamperLoopWindow window_of(const SampledLoop& loop, double period) {
+  DamperLoopWindow window(period);
+  for (std::size_t i = 0; i < loop.time.size(); ++i) {
+    window.add(loop.time[i], loop.displacement[i], loop.velocity[i], loop.force[i]);
+  }
+  return window;
+}
+
+// The window keeps the last period and the sample before it, which the samples 0.7 ms
+// apart do not divide: the analysis is the whole run's to the last bit.
+TEST(DamperLoopWindow, GivesWhatAnalyzingTheWholeRunGives) {
+  const SampledLoop loop = sampled_loop(2000, 0.7e-3);
+  for (double period : {1.0 / 3.0, 0.1, 0.7e-3, 1.4e-3}) {
+    const DamperLoopMetrics whole =
+        analyze_damper_loop(loop.time, loop.displacement, loop.velocity, loop.force, period, 0.3);
+    const DamperLoopMetrics kept = window_of(loop, period).analyze(0.3);
+    EXPECT_EQ(kept.cycle_start, whole.cycle_start) << period;
+    EXPECT_EQ(kept.energy_per_cycle, whole.energy_per_cycle) << period;
+    EXPECT_EQ(kept.fd_loop_area, whole.fd_loop_area) << period;
+    EXPECT_EQ(kept.force_mode1, whole.force_mode1) << period;
+    EXPECT_EQ(kept.force_mode2, whole.force_mode2) << period;
+    EXPECT_EQ(kept.force_mode3, whole.force_mode3) << period;
+    EXPECT_EQ(kept.force_mode4, whole.force_mode4) << period;
+    EXPECT_EQ(kept.max_force, whole.max_force) << period;
+    EXPECT_EQ(kept.min_force, whole.min_force) << period;
+    EXPECT_EQ(kept.max_velocity, whole.max_velocity) << period;
+  }
+}
+
+// A run shorter than the period, or of fewer than three samples, is refused as the
+// whole-run analysis refuses it.
+TEST(DamperLoopWindow, RefusesWhatTheWholeRunAnalysisRefuses) {
+  for (const auto& [samples, period] : {std::pair{100, 0.1}, std::pair{2, 1e-4}}) {
+    const SampledLoop loop = sampled_loop(static_cast<std::size_t>(samples), 1e-3);
+    std::string whole, kept;
+    try {
+      analyze_damper_loop(loop.time, loop.displacement, loop.velocity, loop.force, period, 0.3);
+    } catch (const std::invalid_argument& error) {
+      whole = error.what();
+    }
+    try {
+      window_of(loop, period).analyze(0.3);
+    } catch (const std::invalid_argument& error) {
+      kept = error.what();
+    }
+    EXPECT_FALSE(whole.empty()) << samples;
+    EXPECT_EQ(kept, whole) << samples;
   }
 }
 

@@ -8,6 +8,13 @@
 
 namespace hpsim {
 
+namespace {
+
+// The earliest sample time in the cycle that ends at `end`.
+double cycle_cutoff(double end, double period) { return end - period - 1e-12; }
+
+}  // namespace
+
 DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
                                       const std::vector<double>& displacement,
                                       const std::vector<double>& velocity,
@@ -26,7 +33,7 @@ DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
   metrics.cycle_end = time.back();
   metrics.cycle_start = time.back() - period;
   const auto first = static_cast<std::size_t>(
-      std::lower_bound(time.begin(), time.end(), metrics.cycle_start - 1e-12) - time.begin());
+      std::lower_bound(time.begin(), time.end(), cycle_cutoff(time.back(), period)) - time.begin());
   metrics.max_force = -INFINITY;
   metrics.min_force = INFINITY;
   for (std::size_t i = first; i < n; ++i) {
@@ -61,6 +68,24 @@ DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
     metrics.compression_hysteresis = std::fabs(*metrics.force_mode1 - *metrics.force_mode2);
   }
   return metrics;
+}
+
+void DamperLoopWindow::add(double time, double displacement, double velocity, double force) {
+  samples_.push_back({time, displacement, velocity, force});
+  // A sample is dropped once the one after it is before the cycle too: times only grow.
+  const double cutoff = cycle_cutoff(time, period_);
+  while (samples_.size() > 3 && samples_[1].time < cutoff) samples_.pop_front();
+}
+
+DamperLoopMetrics DamperLoopWindow::analyze(double at_velocity) const {
+  std::vector<double> time, displacement, velocity, force;
+  for (const Sample& sample : samples_) {
+    time.push_back(sample.time);
+    displacement.push_back(sample.displacement);
+    velocity.push_back(sample.velocity);
+    force.push_back(sample.force);
+  }
+  return analyze_damper_loop(time, displacement, velocity, force, period_, at_velocity);
 }
 
 std::string format_damper_loop(const DamperLoopMetrics& m) {

@@ -8,6 +8,7 @@
 // integral F v dt, which equals the F-D loop area (closed integral of F dz).
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,25 @@ DamperLoopMetrics analyze_damper_loop(const std::vector<double>& time,
                                       const std::vector<double>& velocity,
                                       const std::vector<double>& force, double period,
                                       double at_velocity);
+
+// The samples analyze_damper_loop() reads of a run, kept as the run records them: only the
+// last `period` and the sample before it (three at least, which the analysis needs), so that
+// a long run costs one period. Analyzing them gives what analyzing the whole run gives: the
+// sample before the period shows that the run covers one.
+class DamperLoopWindow {
+ public:
+  explicit DamperLoopWindow(double period) : period_(period) {}
+  void add(double time, double displacement, double velocity, double force);
+  // analyze_damper_loop() of the run so far; throws std::invalid_argument as it does.
+  DamperLoopMetrics analyze(double at_velocity) const;
+
+ private:
+  struct Sample {
+    double time, displacement, velocity, force;
+  };
+  double period_;
+  std::deque<Sample> samples_;  // oldest first
+};
 
 std::string format_damper_loop(const DamperLoopMetrics& metrics);
 

@@ -29,8 +29,10 @@ void check_metrics_window(double from, double t_end, const std::string& what) {
   }
 }
 
+bool in_metrics_window(double t, double from) { return t >= from - 1e-12; }
+
 void MetricsRecorder::record(double t, std::span<const double> values) {
-  if (t >= from_) {
+  if (in_metrics_window(t, from_)) {
     for (std::size_t i = 0; i < values.size(); ++i) statistics_[i].add(values[i]);
   }
   if (next_ != nullptr) next_->record(t, values);

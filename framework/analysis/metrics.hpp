@@ -29,8 +29,13 @@ struct OutputStatistics {
 // run that ends at `t_end`: its statistics would be RMS 0, min inf, max -inf.
 void check_metrics_window(double from, double t_end, const std::string& what);
 
-// Passes every record on to `next` (if any) and keeps statistics of the records at
-// t >= from (check_metrics_window first).
+// Whether an output at `t` falls in the metrics window that starts at `from`. Output times
+// are t0 + k dt, which can round a hair below the `from` they stand for: 1e-12 s of slack.
+bool in_metrics_window(double t, double from);
+
+// Passes every record on to `next` (if any) and keeps statistics of the records in the
+// window from `from` on (check_metrics_window first). Chaining sinks this way is how a
+// run's outputs go to several places at once.
 class MetricsRecorder final : public OutputSink {
  public:
   MetricsRecorder(std::size_t outputs, double from, OutputSink* next)
