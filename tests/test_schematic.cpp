@@ -94,3 +94,32 @@ TEST_F(GraphCli, DrawsSvgAndPngThroughGraphvizAndRefusesOtherNames) {
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+class CheckVerboseCli : public testing::CliTest {};
+
+TEST_F(CheckVerboseCli, ListsTheAssembledSystemAndDrawsItsJacobianPattern) {
+  const std::string fill = std::string(HPSIM_SOURCE_DIR) + "/models/basics/orifice_fill.yaml";
+  auto result = hpsim({"check", "-v", fill, "--spy", "pattern.svg"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  // Two nets (the supply's and the chamber's pressures) and the source's flow.
+  EXPECT_NE(result.out.find("| 0 | pressure at supply.a, orifice.a | (net) | algebraic | Pa |"),
+            std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("| 1 | pressure at orifice.b, chamber.a | (net) | differential | Pa |"),
+            std::string::npos);
+  EXPECT_NE(result.out.find("| 2 | supply.q | supply | algebraic | m^3/s |"), std::string::npos);
+  EXPECT_NE(result.out.find("2  equation of supply.q (supply)"), std::string::npos);
+  EXPECT_NE(result.out.find("1  hydraulic: pressure at orifice.b, chamber.a"), std::string::npos);
+  // The pattern: a frame, the nets' shade and one square per entry (6).
+  const std::string svg = testing::read_text(work() / "pattern.svg");
+  EXPECT_EQ(count(svg, "<rect"), 2 + 6);
+  result = hpsim({"check", fill, "--spy", "pattern.png"});
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.err.find("must end in .svg"), std::string::npos) << result.err;
+}
+
+}  // namespace
+}  // namespace hpsim
