@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -27,6 +29,34 @@ bool is_loop(const std::string& statistic) { return statistic.starts_with("loop_
 bool is_weighted(const std::string& statistic) {
   return statistic == "wk_rms" || statistic == "wd_rms" || statistic == "wk_vdv" ||
          statistic == "wd_vdv";
+}
+
+// "p95", "p99", "p50": a percentile of the window's samples; its number, or nullopt.
+std::optional<double> percentile_of(const std::string& statistic) {
+  if (statistic.size() < 2 || statistic[0] != 'p' || statistic.size() > 3) return std::nullopt;
+  int number = 0;
+  for (char digit : statistic.substr(1)) {
+    if (!std::isdigit(static_cast<unsigned char>(digit))) return std::nullopt;
+    number = number * 10 + (digit - '0');
+  }
+  if (number < 1 || number > 99) return std::nullopt;
+  return number;
+}
+
+// Needs the window's samples, not only its running sums.
+bool keeps_samples(const std::string& statistic) {
+  return is_weighted(statistic) || percentile_of(statistic).has_value();
+}
+
+// The q-th percentile (0-100) with linear interpolation between the two nearest ranks,
+// numpy's default: position q/100 (n - 1) in the sorted samples.
+double percentile(std::vector<double> samples, double q) {
+  std::sort(samples.begin(), samples.end());
+  const double position = q / 100.0 * static_cast<double>(samples.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, samples.size() - 1);
+  return samples[below] +
+         (position - static_cast<double>(below)) * (samples[above] - samples[below]);
 }
 
 Weighting weighting_of(const std::string& statistic) {
@@ -79,7 +109,7 @@ CaseMetrics::CaseMetrics(const Study& study, const Model& model, OutputSink* nex
   for (const MetricSpec& metric : study.metrics) {
     const int column = column_of(model, metric.output);
     columns_.push_back(column);
-    if (is_weighted(metric.statistic)) weighted_samples_.try_emplace(column);
+    if (keeps_samples(metric.statistic)) window_samples_.try_emplace(column);
     if (is_loop(metric.statistic)) {
       displacement_ = column_of(model, "displacement");
       velocity_ = column_of(model, "velocity");
@@ -93,7 +123,7 @@ void CaseMetrics::record(double t, std::span<const double> values) {
   if (in_metrics_window(t, study_.metrics_from)) {
     if (std::isnan(window_start_)) window_start_ = t;
     window_end_ = t;
-    for (auto& [column, samples] : weighted_samples_) samples.push_back(values[column]);
+    for (auto& [column, samples] : window_samples_) samples.push_back(values[column]);
   }
   // The loop is the run's last period, whatever the window.
   for (auto& [key, loop] : loops_) {
@@ -118,11 +148,20 @@ double CaseMetrics::value(std::size_t index) const {
     }
     const double dt = (window_end_ - window_start_) / static_cast<double>(window.count - 1);
     const std::vector<double> weighted =
-        apply_weighting(weighting_of(statistic), weighted_samples_.at(column), dt);
+        apply_weighting(weighting_of(statistic), window_samples_.at(column), dt);
     if (statistic.ends_with("vdv")) return vibration_dose_value(weighted, dt);
     OutputStatistics weighted_statistics;
     for (double value : weighted) weighted_statistics.add(value);
     return weighted_statistics.rms();
+  }
+  if (const std::optional<double> q = percentile_of(statistic)) {
+    return percentile(window_samples_.at(column), *q);
+  }
+  const double absolute_maximum = std::max(std::abs(window.minimum), std::abs(window.maximum));
+  if (statistic == "absmax") return absolute_maximum;
+  if (statistic == "crest_factor") {
+    if (!(window.rms() > 0.0)) throw std::runtime_error("crest_factor of a signal whose RMS is 0");
+    return absolute_maximum / window.rms();
   }
   if (statistic == "rms") return window.rms();
   if (statistic == "mean") return window.mean();
@@ -134,6 +173,7 @@ double CaseMetrics::value(std::size_t index) const {
 std::string CaseMetrics::unit(std::size_t index) const {
   const MetricSpec& metric = study_.metrics[index];
   if (metric.statistic.ends_with("vdv")) return "m/s^1.75";
+  if (metric.statistic == "crest_factor") return "1";
   if (metric.statistic == "loop_energy") return "J";
   if (is_loop(metric.statistic)) return "N";
   return model_.outputs[columns_[index]].unit;

@@ -28,9 +28,11 @@ void check_metrics_before_run(const Study& study, const Model& model);
 
 // Keeps what the study's metrics need of each record and passes the record on to `next`.
 // What a case holds while it runs:
-// - rms, mean, min, max, peak_to_peak: the running statistics of every output;
-// - wk_rms, wd_rms, wk_vdv, wd_vdv: the window's samples of each weighted output, one
-//   double each, shared by the metrics of that output. The ISO 2631-1 weighting is applied
+// - rms, mean, min, max, peak_to_peak, absmax, crest_factor: the running statistics of
+//   every output;
+// - wk_rms, wd_rms, wk_vdv, wd_vdv and the percentiles p1..p99: the window's samples of
+//   each such output, one double each, shared by the metrics of that output (a percentile
+//   needs them all, as does the weighting). The ISO 2631-1 weighting is applied
 //   to the whole window in the frequency domain (framework/analysis/comfort.hpp), the exact
 //   analog weighting at any sample interval, which a recursive filter run sample by sample
 //   cannot give; it needs the window's signal;
@@ -55,7 +57,7 @@ class CaseMetrics final : public OutputSink {
   // The window: its first and last output times, and the samples a weighting reads.
   double window_start_ = std::numeric_limits<double>::quiet_NaN();
   double window_end_ = 0.0;
-  std::map<int, std::vector<double>> weighted_samples_;       // by output
+  std::map<int, std::vector<double>> window_samples_;         // by output
   int displacement_ = -1, velocity_ = -1;                     // the rig's, for loop metrics
   std::map<std::pair<int, double>, DamperLoopWindow> loops_;  // by output and period
 };

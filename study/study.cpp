@@ -105,6 +105,11 @@ std::string format_value(double value) { return fmt::format("{:.10g}", value); }
 
 std::string shown(double value) { return std::isnan(value) ? "n/a" : format_value(value); }
 
+// summary.md is read by people: 4 significant digits (summary.csv keeps them all).
+std::string shown_to_read(double value) {
+  return std::isnan(value) ? "n/a" : fmt::format("{:.4g}", value);
+}
+
 }  // namespace study_detail
 
 using study_detail::check_column_name;
@@ -112,6 +117,7 @@ using study_detail::check_folder_name;
 using study_detail::check_model_exists;
 using study_detail::fail;
 using study_detail::format_value;
+using study_detail::shown_to_read;
 using study_detail::located;
 using study_detail::read_overrides;
 using study_detail::scalar;
@@ -123,6 +129,12 @@ const std::set<std::string> kStatistics = {"rms",
                                            "min",
                                            "max",
                                            "peak_to_peak",
+                                           "absmax",
+                                           "crest_factor",
+                                           "p50",
+                                           "p90",
+                                           "p95",
+                                           "p99",
                                            "wk_rms",
                                            "wd_rms",
                                            "wk_vdv",
@@ -839,7 +851,7 @@ std::pair<std::string, std::string> comparison_summary(const Study& study,
     for (std::size_t m = 0; m < metrics; ++m) {
       markdown += fmt::format("| {} | {} |", study.metrics[m].name, units[m]);
       for (int v = 0; v < variants; ++v)
-        markdown += fmt::format(" {} |", shown(value(point, v, m)));
+        markdown += fmt::format(" {} |", shown_to_read(value(point, v, m)));
       for (int v = 0; v < variants; ++v) {
         if (v != study.baseline)
           markdown += fmt::format(" {} |", shown_percent(improvement(point, v, m)));

@@ -3,6 +3,7 @@
 // (written with every digit, so its doubles are the run's), for every kind of statistic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -47,6 +48,40 @@ double root_mean_square(const std::vector<double>& values) {
   double squares = 0.0;
   for (double value : values) squares += value * value;
   return std::sqrt(squares / static_cast<double>(values.size()));
+}
+
+TEST_F(StudyMetrics, AbsoluteMaximumCrestFactorAndPercentilesOfTheWindow) {
+  const std::vector<double> values =
+      run("variants: [{name: free, model: ../basics/mass_spring_damper.yaml}]\n"
+          "metrics:\n"
+          "  - {output: x, statistic: absmax}\n"
+          "  - {output: x, statistic: crest_factor}\n"
+          "  - {output: x, statistic: p50}\n"
+          "  - {output: x, statistic: p95}\n"
+          "  - {output: v, statistic: p99}\n"
+          "settings: {metrics_from: 0.5 s}\n");
+  ASSERT_EQ(values.size(), 5u);
+  std::vector<double> x = window("x", 0.5), v = window("v", 0.5);
+  double absolute_maximum = 0.0;
+  for (double value : x) absolute_maximum = std::max(absolute_maximum, std::abs(value));
+  EXPECT_EQ(values[0], absolute_maximum);
+  EXPECT_DOUBLE_EQ(values[1], absolute_maximum / root_mean_square(x));
+  // numpy's default percentile: linear between the ranks around q/100 (n - 1).
+  const auto percentile = [](std::vector<double> samples, double q) {
+    std::sort(samples.begin(), samples.end());
+    const double position = q / 100.0 * static_cast<double>(samples.size() - 1);
+    const auto below = static_cast<std::size_t>(position);
+    const double fraction = position - static_cast<double>(below);
+    return below + 1 < samples.size()
+               ? samples[below] + fraction * (samples[below + 1] - samples[below])
+               : samples[below];
+  };
+  EXPECT_EQ(values[2], percentile(x, 50));
+  EXPECT_EQ(values[3], percentile(x, 95));
+  EXPECT_EQ(values[4], percentile(v, 99));
+  // A decaying oscillation about 0: its median is near 0, its 95th percentile below its peak.
+  EXPECT_LT(values[3], absolute_maximum);
+  EXPECT_GT(values[3], values[2]);
 }
 
 TEST_F(StudyMetrics, StatisticsOfTheWindowEqualThoseOfTheWholeRecordedRun) {
