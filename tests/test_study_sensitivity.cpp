@@ -301,7 +301,7 @@ TEST(SensitivityStudyErrors, EveryMistakeIsLocatedAndNamed) {
       {"unknown model parameter", kHead + "parameters:\n  kk: 10 %\n" + kMetrics,
        "unknown parameter 'kk' in", 4, 3},
       {"the loader's own words for it", kHead + "parameters:\n  kk: 10 %\n" + kMetrics,
-       "the model has no parameter 'kk' (to set a component parameter", 4, 3},
+       "the model has no parameter 'kk' (did you mean 'k'?)", 4, 3},
       {"unknown component parameter",
        kHead + "parameters:\n  x: {set: [spring.stifness], change: 10 %}\n" + kMetrics,
        "component 'spring' (translational.spring) has no parameter 'stifness'", 4, 13},

@@ -11,6 +11,7 @@
 
 #include "framework/core/describe.hpp"
 #include "framework/core/plugin.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/core/units.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
@@ -257,8 +258,14 @@ void Loader::load_component(const std::string& name, const YAML::Node& name_node
   const std::string type_name = type_node.Scalar();
   const ComponentType* type = Registry::instance().find(type_name);
   if (type == nullptr) {
-    fail(type_node, fmt::format("component '{}': unknown component type '{}' (see `hpsim list`)",
-                                name, type_name));
+    std::vector<std::string> types;
+    for (const ComponentType* known : Registry::instance().all()) types.push_back(known->name);
+    const std::string suggestion = did_you_mean(type_name, types);
+    fail(type_node,
+         fmt::format("component '{}': unknown component type '{}'{}", name, type_name,
+                     suggestion.empty() ? " (not in the registry: is its plugin loaded? See `hpsim "
+                                          "list`, and `plugins:` in the netlist)"
+                                        : suggestion));
   }
   const std::string qualified = prefix_ + name;
   NetlistParameterReader reader(*this, model, qualified, type_name, entry);
@@ -283,8 +290,9 @@ void Loader::load_component(const std::string& name, const YAML::Node& name_node
     const std::string parameter = key->first.Scalar();
     if (parameter == "type") continue;
     if (declaration.find_parameter(parameter) < 0) {
-      fail(key->first, fmt::format("component '{}' ({}): unknown parameter '{}' (parameters: {})",
-                                   name, type_name, parameter, join(known)));
+      fail(key->first,
+           fmt::format("component '{}' ({}): unknown parameter '{}'{} (parameters: {})", name,
+                       type_name, parameter, did_you_mean(parameter, known), join(known)));
     }
   }
   scope_.components[name] = static_cast<int>(model.components.size());

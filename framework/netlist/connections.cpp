@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framework/core/domain.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
 namespace hpsim::netlist_detail {
@@ -33,14 +34,18 @@ std::vector<PortRef> Loader::resolve_ports(const YAML::Node& node, const Model& 
     if (found == sub->second->ports.end()) {
       std::vector<std::string> ports;
       for (const auto& [name, refs] : sub->second->ports) ports.push_back(name);
-      fail(node, fmt::format("subsystem '{}' ({}) has no port '{}' (ports: {})", component,
-                             sub->second->file, port, join(ports)));
+      fail(node, fmt::format("subsystem '{}' ({}) has no port '{}'{} (ports: {})", component,
+                             sub->second->file, port, did_you_mean(port, ports), join(ports)));
     }
     return found->second;
   }
   auto local = scope_.components.find(component);
   if (local == scope_.components.end()) {
-    fail(node, fmt::format("unknown component '{}' in '{}'", component, text));
+    std::vector<std::string> names;
+    for (const auto& [name, index] : scope_.components) names.push_back(name);
+    for (const auto& [name, subsystem] : scope_.subsystems) names.push_back(name);
+    fail(node, fmt::format("unknown component '{}' in '{}'{}", component, text,
+                           did_you_mean(component, names)));
   }
   direct = true;
   const int index = local->second;
@@ -49,8 +54,9 @@ std::vector<PortRef> Loader::resolve_ports(const YAML::Node& node, const Model& 
   if (port_index < 0) {
     std::vector<std::string> ports;
     for (const auto& spec : declaration.ports) ports.push_back(spec.name);
-    fail(node, fmt::format("component '{}' ({}) has no port '{}' (ports: {})", component,
-                           model.components[index].type->name, port, join(ports)));
+    fail(node, fmt::format("component '{}' ({}) has no port '{}'{} (ports: {})", component,
+                           model.components[index].type->name, port, did_you_mean(port, ports),
+                           join(ports)));
   }
   return {PortRef{index, port_index}};
 }

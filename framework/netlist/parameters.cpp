@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framework/core/expression.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/core/units.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
@@ -240,9 +241,12 @@ void Loader::apply_parameter_overrides() {
     const SourceLocation where{fmt::format("--set {}={}", name, text), 0, 0};
     if (name.find('.') == std::string::npos) {
       if (!parameters_.contains(name)) {
-        throw ModelError(where, fmt::format("the model has no parameter '{}' (to set a component "
-                                            "parameter, write component.parameter=value)",
-                                            name));
+        const std::string suggestion = did_you_mean(name, parameters_.names());
+        throw ModelError(where,
+                         fmt::format("the model has no parameter '{}'{}", name,
+                                     suggestion.empty() ? " (to set a component parameter, write "
+                                                          "component.parameter=value)"
+                                                        : suggestion));
       }
       parameters_.entry(name).source = ValueSource{text, where, {}, true};
     } else {
@@ -279,10 +283,10 @@ void Loader::check_overrides_consumed(const Model& model) {
     for (const auto& spec : model.components[index].component->declaration().parameters) {
       known.push_back(spec.name);
     }
-    throw ModelError(
-        source.where,
-        fmt::format("component '{}' ({}) has no parameter '{}' (parameters: {})", component,
-                    model.components[index].type->name, parameter, join(known)));
+    throw ModelError(source.where,
+                     fmt::format("component '{}' ({}) has no parameter '{}'{} (parameters: {})",
+                                 component, model.components[index].type->name, parameter,
+                                 did_you_mean(parameter, known), join(known)));
   }
 }
 

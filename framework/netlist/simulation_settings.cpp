@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "framework/core/suggest.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
 namespace hpsim::netlist_detail {
@@ -174,8 +175,10 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
       const std::string key = it->first.Scalar();
       const SimulationSetting* setting = find_simulation_setting(key);
       if (setting == nullptr) {
-        fail(it->first, fmt::format("unknown simulation setting '{}' (known: {})", key,
-                                    simulation_setting_names()));
+        std::vector<std::string> keys;
+        for (const SimulationSetting& known : kSimulationSettings) keys.emplace_back(known.key);
+        fail(it->first, fmt::format("unknown simulation setting '{}'{} (known: {})", key,
+                                    did_you_mean(key, keys), simulation_setting_names()));
       }
       setting->parse(SimulationSettingValue(*this, node, key, it->second), settings);
     }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/suggest.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
 namespace hpsim::netlist_detail {
@@ -59,10 +60,11 @@ void Loader::load_subsystem(const YAML::Node& root,
   load_parameters(root["parameters"]);
   for (const InstanceValue& value : instance_values) {
     if (!parameters_.contains(value.name)) {
-      throw ModelError(value.where,
-                       fmt::format("subsystem '{}' has no parameter '{}' (parameters: {})",
-                                   prefix_.substr(0, prefix_.size() - 1), value.name,
-                                   join(parameters_.names())));
+      throw ModelError(
+          value.where,
+          fmt::format("subsystem '{}' has no parameter '{}'{} (parameters: {})",
+                      prefix_.substr(0, prefix_.size() - 1), value.name,
+                      did_you_mean(value.name, parameters_.names()), join(parameters_.names())));
     }
     if (value.quantity) {
       parameters_.set_value(value.name, *value.quantity, value.where);

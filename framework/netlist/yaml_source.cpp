@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "framework/core/suggest.hpp"
 #include "framework/core/yaml_text.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
@@ -83,10 +84,10 @@ void Loader::check_top_level_keys(const YAML::Node& root) {
     const std::string key = it->first.Scalar();
     if (kTopLevelKeys.count(key) == 0) {
       fail(it->first,
-           fmt::format("unknown top-level key '{}' (expected one of: model, description, "
+           fmt::format("unknown top-level key '{}'{} (expected one of: model, description, "
                        "plugins, include_parameters, parameters, fluid, components, "
                        "connections, outputs, simulation, trim)",
-                       key));
+                       key, did_you_mean(key, {kTopLevelKeys.begin(), kTopLevelKeys.end()})));
     }
   }
 }
