@@ -173,14 +173,14 @@ TEST(Units, AcceptsExpressionsWithoutReferences) {
 }
 
 TEST(Units, RejectsWrongDimensionNamingBothSides) {
-  const UnitError error =
-      expect_unit_error([] { parse_value_as("5 m", "Pa"); },
-                        {"'5 m' has dimension m but 'Pa' (kg*m^-1*s^-2) was expected"});
+  const UnitError error = expect_unit_error([] { parse_value_as("5 m", "Pa"); },
+                                            {"'5 m' has dimension m but Pa was expected"});
   EXPECT_EQ(error.column(), 0u);
-  expect_unit_error([] { parse_value_as("12 L/min", "bar"); }, {"'12 L/min'", "m^3*s^-1", "'bar'"});
+  expect_unit_error([] { parse_value_as("12 L/min", "bar"); },
+                    {"'12 L/min' has dimension m^3/s but bar (Pa) was expected"});
   // Dimensionless units are still units: "90 deg" is not a pressure.
   expect_unit_error([] { parse_value_as("90 deg", "Pa"); }, {"'90 deg' has dimension 1"});
-  expect_unit_error([] { parse_value_as("2 min", "m"); }, {"dimension s", "'m' (m)"});
+  expect_unit_error([] { parse_value_as("2 min", "m"); }, {"has dimension s but m was expected"});
 }
 
 TEST(Units, RejectsUnknownUnitWithColumn) {

@@ -205,6 +205,19 @@ std::string Dimension::to_string() const {
   return text.empty() ? "1" : text;
 }
 
+std::string Dimension::name() const {
+  // Checked in order: the first whose dimension matches names it (so "N*m" and not "J" for
+  // a torque would need the quantity, which a dimension does not know: energy comes first).
+  static constexpr std::string_view kCommonUnits[] = {
+      "Pa",    "N",      "m^3/s",   "m^3", "m^2",   "m/s",      "m/s^2",
+      "N*s/m", "N/m",    "J",       "W",   "kg",    "kg*m^2",   "kg/m^3",
+      "Pa*s",  "m^3/Pa", "rad/s^2", "Hz",  "N*m*s", "Pa*s/m^3", "kg/s"};
+  for (std::string_view unit : kCommonUnits) {
+    if (parse_unit(unit).dimension == *this) return std::string(unit);
+  }
+  return to_string();
+}
+
 std::optional<Quantity> find_unit_symbol(std::string_view symbol) {
   if (const UnitSymbol* exact = find_exact(symbol)) {
     return Quantity{exact->scale, exact->dimension};
@@ -242,6 +255,12 @@ std::string_view trimmed(std::string_view text) {
 
 Quantity parse_quantity(std::string_view text) { return evaluate_value(text).quantity; }
 
+std::string expected_unit_text(std::string_view unit, const Dimension& dimension) {
+  const std::string written(trimmed(unit).empty() ? "1" : trimmed(unit));
+  const std::string named = dimension.name();
+  return named == written ? written : written + " (" + named + ")";
+}
+
 double parse_value_as(std::string_view text, std::string_view expected_unit) {
   const Quantity expected = parse_unit(expected_unit);
   const EvaluatedExpression given = evaluate_value(text);
@@ -249,9 +268,8 @@ double parse_value_as(std::string_view text, std::string_view expected_unit) {
     return given.quantity.value;
   }
   throw UnitError("'" + std::string(trimmed(text)) + "' has dimension " +
-                      given.quantity.dimension.to_string() + " but '" +
-                      std::string(trimmed(expected_unit)) + "' (" + expected.dimension.to_string() +
-                      ") was expected",
+                      given.quantity.dimension.name() + " but " +
+                      expected_unit_text(expected_unit, expected.dimension) + " was expected",
                   0);
 }
 

@@ -32,6 +32,9 @@ struct Dimension {
   // unless n is 1 and negative exponents written out: "kg*m^-1*s^-2" (pascal),
   // "m^3*s^-1". "1" when dimensionless.
   std::string to_string() const;
+  // As people write it: the SI unit of a common quantity ("Pa", "N", "m^3/s", "N*s/m",
+  // "m/s^2", ...), or to_string() when none is. What error messages show.
+  std::string name() const;
 };
 
 // A value in SI with its dimension.
@@ -75,7 +78,11 @@ Quantity parse_quantity(std::string_view text);
 // Converts `text` (as parse_quantity) to SI and checks it has the dimension of
 // `expected_unit`. A plain number, with no unit symbol at all ("5", "2*3"), is taken
 // as already SI. On mismatch throws UnitError, column 0, naming both sides:
-//   "'5 m' has dimension m but 'Pa' (kg*m^-1*s^-2) was expected"
+//   "'5 m' has dimension m but Pa was expected", "... but bar (Pa) was expected"
 double parse_value_as(std::string_view text, std::string_view expected_unit);
+
+// "bar (Pa)", or just "Pa" when the unit is its dimension's own name: how an error names
+// the unit it expected.
+std::string expected_unit_text(std::string_view unit, const Dimension& dimension);
 
 }  // namespace hpsim

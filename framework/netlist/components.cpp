@@ -60,10 +60,9 @@ class NetlistParameterReader final : public ParameterReader {
       case ParameterKind::kInteger: {
         require_scalar(*source, context, "an integer");
         const Quantity q = loader_.evaluate(*source, context);
-        const std::string problem =
-            q.dimension.dimensionless()
-                ? integer_problem(q.value)
-                : fmt::format("it has dimension {}", q.dimension.to_string());
+        const std::string problem = q.dimension.dimensionless()
+                                        ? integer_problem(q.value)
+                                        : fmt::format("it has dimension {}", q.dimension.name());
         if (!problem.empty()) {
           value_error(*source, fmt::format("{}: expected an integer, got '{}': {}", context,
                                            shown(source->text), problem));

@@ -168,12 +168,10 @@ double Loader::value_in_unit(const ValueSource& source, const std::string& conte
   const Quantity expected = parse_unit(unit);
   if (q.dimension != expected.dimension &&
       !(q.dimension.dimensionless() && is_plain_number(source.text))) {
-    throw ModelError(
-        source.where,
-        fmt::format("{}: '{}' has dimension {} but {} ({}) was "
-                    "expected{}",
-                    context, shown(source.text), q.dimension.to_string(), unit.empty() ? "1" : unit,
-                    expected.dimension.to_string(), parameters_.override_note(source.text)));
+    throw ModelError(source.where, fmt::format("{}: '{}' has dimension {} but {} was expected{}",
+                                               context, shown(source.text), q.dimension.name(),
+                                               expected_unit_text(unit, expected.dimension),
+                                               parameters_.override_note(source.text)));
   }
   return q.value;
 }
