@@ -116,8 +116,11 @@ install(TARGETS ${HPSIM_LIBRARIES} hpsim EXPORT hpsimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hpsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES tools/hpsim_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hpsim)
-install(DIRECTORY framework solvers components study DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
+install(DIRECTORY framework components study DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
         FILES_MATCHING PATTERN "*.hpp")
+# The solvers' public headers only: the others are internal and include SUNDIALS.
+install(FILES solvers/simulator.hpp solvers/static_equilibrium.hpp solvers/linearize.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim/solvers)
 install(EXPORT hpsimTargets NAMESPACE hpsim::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
 configure_package_config_file(cmake/hpsimConfig.cmake.in
