@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include "framework/analysis/damper_loop.hpp"
@@ -123,10 +124,61 @@ LoadOptions make_options(const std::vector<std::string>& settings, const std::st
 
 void warn(const std::string& message) { std::cerr << "hpsim: warning: " << message << "\n"; }
 
+// On a terminal, a line on stderr that follows a run: simulated time against t_end, the
+// real-time factor and the time left, redrawn at most four times a second and cleared at
+// the end. A sink in the outputs' chain (it passes every record on to `next`): it sees the
+// run's time at each output, which is all it needs.
+class ProgressLine final : public hpsim::OutputSink {
+ public:
+  ProgressLine(double t_start, double t_end, bool shown, hpsim::OutputSink* next)
+      : t_start_(t_start), t_end_(t_end), shown_(shown), next_(next) {}
+  ~ProgressLine() override { clear(); }
+
+  void record(double t, std::span<const double> values) override {
+    if (next_ != nullptr) next_->record(t, values);
+    if (!shown_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (drawn_ && now - last_drawn_ < std::chrono::milliseconds(250)) return;
+    last_drawn_ = now;
+    const double wall = std::chrono::duration<double>(now - started_).count();
+    const double done = std::clamp((t - t_start_) / (t_end_ - t_start_), 0.0, 1.0);
+    const std::string rate =
+        done > 0.0 && wall > 0.0 ? fmt::format(", {:.3g}x real time", (t - t_start_) / wall) : "";
+    const std::string left =
+        done > 0.0 ? fmt::format(", {:.0f} s left", wall * (1.0 - done) / done) : "";
+    std::cerr << fmt::format("\r\033[Khpsim: t = {:.4g} / {:g} s ({:.0f} %){}{}", t, t_end_,
+                             100.0 * done, rate, left)
+              << std::flush;
+    drawn_ = true;
+  }
+
+  // Before anything else goes to stderr, and at the end.
+  void clear() {
+    if (!drawn_) return;
+    std::cerr << "\r\033[K" << std::flush;
+    drawn_ = false;
+  }
+
+ private:
+  double t_start_, t_end_;
+  bool shown_;
+  hpsim::OutputSink* next_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_drawn_;
+};
+
 // Prints, as they come, the warnings of a run: physical ranges left (on_violation: warn).
 class WarningPrinter final : public hpsim::RunMonitor {
  public:
-  void warning(const std::string& message) override { warn(message); }
+  explicit WarningPrinter(ProgressLine* progress = nullptr) : progress_(progress) {}
+  void warning(const std::string& message) override {
+    if (progress_ != nullptr) progress_->clear();
+    warn(message);
+  }
+
+ private:
+  ProgressLine* progress_;
 };
 
 void warn_about_unconnected_ports(const hpsim::System& system) {
@@ -163,9 +215,11 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
   hpsim::check_metrics_window(from, model.settings.t_end, "--metrics-from");
   hpsim::CsvRecorder recorder(output_path, model.outputs);
   hpsim::MetricsRecorder statistics(model.outputs.size(), from, &recorder);
-  WarningPrinter printer;
-  const hpsim::SolverStatistics stats =
-      hpsim::simulate(system, model.settings, statistics, &printer);
+  ProgressLine progress(model.settings.t_start, model.settings.t_end,
+                        !quiet && ::isatty(STDERR_FILENO) != 0, &statistics);
+  WarningPrinter printer(&progress);
+  const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, progress, &printer);
+  progress.clear();
   recorder.commit();
   const std::vector<std::string> warnings = hpsim::summarize_warnings(stats);
   for (std::size_t i = 0; i < warnings.size(); ++i) {

@@ -72,3 +72,7 @@ if(NOT HPSIM_SANITIZE AND HPSIM_BUILD_BENCHMARKS)
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(Docs.EveryDocumentedCommandRuns PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+# The progress line of `hpsim run`: on a pseudo-terminal only, cleared at the end.
+add_test(NAME Progress.ARunShowsItsProgressOnATerminalOnly
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_progress_line.py
+                 $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})
