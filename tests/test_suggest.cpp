@@ -1,5 +1,7 @@
 // Errors that suggest: a misspelt type, parameter, port, component, key, setting or --set
-// name gets the closest existing name; an unknown type with none close asks for a plugin.
+// name gets the closest existing name; an unknown type with none close asks for a plugin;
+// a YAML error points at the real mistake (an unclosed brace, a tab).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -66,6 +68,27 @@ TEST(Suggest, TheLoaderSuggestsTheNameMeant) {
                        options)
                 .find("the model has no parameter 'pressur' (did you mean 'pressure'?)"),
             std::string::npos);
+}
+
+TEST(Suggest, AYamlErrorPointsAtTheUnclosedBraceOrTheTab) {
+  const auto where = [](const std::string& text) {
+    try {
+      load_model_from_string(text, "suggest.yaml");
+    } catch (const ModelError& error) {
+      return fmt::format("{}:{} {}", error.where().line, error.where().column, error.message());
+    }
+    return std::string("(loaded)");
+  };
+  // yaml-cpp gives up at line 3; the brace was opened at line 2, column 6.
+  EXPECT_EQ(where("components:\n  t: {type: hydraulic.tank\n  v: {type: hydraulic.tank}\n"),
+            "2:6 malformed YAML: this '{' is not closed (the parser gave up at line 3, column 4)");
+  EXPECT_EQ(where("components:\n  t: {type: hydraulic.tank}\n  v: [1, 2\n  w: 3\n").substr(0, 40),
+            "3:6 malformed YAML: this '[' is not clos");
+  // A brace inside quotes or a comment opens nothing.
+  EXPECT_EQ(where("components: # {\n  t: {type: hydraulic.tank, p0: '{'\n  v: 1\n").substr(0, 4),
+            "2:6 ");
+  EXPECT_EQ(where("components:\n\tt: {type: hydraulic.tank}\n"),
+            "2:1 malformed YAML: a tab in the indentation (YAML indents with spaces only)");
 }
 
 }  // namespace

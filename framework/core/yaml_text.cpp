@@ -8,8 +8,10 @@
 #include <fstream>
 #include <istream>
 #include <map>
+#include <optional>
 #include <set>
 #include <streambuf>
+#include <vector>
 
 #include "framework/core/interruption.hpp"
 #include "framework/core/model.hpp"
@@ -112,6 +114,64 @@ void reject_duplicate_keys(const YAML::Node& root, const std::string& path,
   KeyCheck{path, {}}.visit(root, what, true);
 }
 
+namespace {
+
+// The first tab in a line's indentation, up to `last_line` (1-based): YAML indents with
+// spaces only, and yaml-cpp's own message for a tab ("illegal map value") does not say so.
+std::optional<SourceLocation> tab_in_indentation(const std::string& text, const std::string& path,
+                                                 int last_line) {
+  int line = 1;
+  std::size_t start = 0;
+  while (start <= text.size() && line <= last_line) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    for (std::size_t i = start; i < end && (text[i] == ' ' || text[i] == '\t'); ++i) {
+      if (text[i] == '\t') return SourceLocation{path, line, static_cast<int>(i - start) + 1};
+    }
+    start = end + 1;
+    ++line;
+  }
+  return std::nullopt;
+}
+
+// Where the innermost '{' or '[' still open at line `last_line` was opened (quotes and
+// comments skipped): yaml-cpp reports an unclosed flow collection where it gives up, often
+// lines later.
+std::optional<SourceLocation> unclosed_flow(const std::string& text, const std::string& path,
+                                            int last_line) {
+  std::vector<SourceLocation> open;
+  int line = 1, column = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size() && line <= last_line; ++i) {
+    const char c = text[i];
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      comment = true;
+    } else if (c == '{' || c == '[') {
+      open.push_back(SourceLocation{path, line, column});
+    } else if ((c == '}' || c == ']') && !open.empty()) {
+      open.pop_back();
+    }
+  }
+  if (open.empty()) return std::nullopt;
+  return open.back();
+}
+
+}  // namespace
+
 YAML::Node parse_yaml(const std::string& text, const std::string& path,
                       const std::string& context) {
   InterruptibleText buffer(text, path);
@@ -123,6 +183,21 @@ YAML::Node parse_yaml(const std::string& text, const std::string& path,
     if (is_nesting_limit(error)) {
       throw ModelError(
           where, fmt::format("YAML nested deeper than {} levels{}", kMaxYamlNesting, context));
+    }
+    if (const auto tab = tab_in_indentation(text, path, where.line)) {
+      throw ModelError(*tab,
+                       "malformed YAML: a tab in the indentation (YAML indents with "
+                       "spaces only)" +
+                           context);
+    }
+    if (error.msg.find("flow not found") != std::string::npos) {
+      if (const auto opened = unclosed_flow(text, path, where.line)) {
+        throw ModelError(
+            *opened, fmt::format("malformed YAML: this '{}' is not closed (the parser gave "
+                                 "up at line {}, column {}){}",
+                                 error.msg.find("map") != std::string::npos ? "{" : "[", where.line,
+                                 where.column, context));
+      }
     }
     throw ModelError(where, "malformed YAML: " + error.msg + context);
   }
