@@ -354,3 +354,75 @@ simulation: {{t_end: 4 s, output_interval: 1 ms}}
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+// The quarter car over one obstacle at 10 m/s, 10 m from the start (at t = 1 s + delay).
+testing::SimulationRun quarter_car_over(const std::string& kind, const std::string& height,
+                                        const std::string& delay = "0 s") {
+  LoadOptions options;
+  options.overrides = {{"road.kind", kind},           {"road.bump_height", height},
+                       {"road.speed", "10 m/s"},      {"road.bump_length", "0.5 m"},
+                       {"road.edge_length", "0.1 m"}, {"road.delay", delay}};
+  options.t_end = 3.0;
+  return testing::simulate_file("models/quarter_car/linear.yaml", options);
+}
+
+TEST(Road, ABumpAndAPlankHaveTheirClosedFormsAndBreakpoints) {
+  const double h = 0.04, start = 1.0 + 0.2, duration = 0.05, edge = 0.01;
+  const auto bump = quarter_car_over("bump", "40 mm", "0.2 s");
+  const auto plank = quarter_car_over("plank", "40 mm", "0.2 s");
+  const std::vector<double>& t = bump.recorder.times;
+  const std::vector<double> z = bump.column("road"), rate = bump.column("road_rate");
+  const std::vector<double> plank_z = plank.column("road");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double s = (t[i] - start) / duration;
+    const bool on = s > 0.0 && s < 1.0;
+    const double pi = std::numbers::pi;
+    EXPECT_NEAR(z[i], on ? 0.5 * h * (1.0 - std::cos(2.0 * pi * s)) : 0.0, 1e-12) << t[i];
+    EXPECT_NEAR(rate[i], on ? 0.5 * h * 2.0 * pi / duration * std::sin(2.0 * pi * s) : 0.0, 1e-9)
+        << t[i];
+    const double tau = t[i] - start;
+    if (tau > edge + 1e-9 && tau < duration - edge - 1e-9) {
+      EXPECT_NEAR(plank_z[i], h, 1e-12);
+    }
+    if (tau < -1e-9 || tau > duration + 1e-9) {
+      EXPECT_EQ(plank_z[i], 0.0);
+    }
+  }
+  // The solver stops at each breakpoint: it cannot step over the obstacle.
+  EXPECT_GE(bump.statistics.restarts, 2);
+  EXPECT_GE(plank.statistics.restarts, 4);
+}
+
+TEST(Road, TheLinearCarAnswersABumpInProportionAndAPotholeWithTheOppositeSign) {
+  const auto small = quarter_car_over("bump", "20 mm");
+  const auto large = quarter_car_over("bump", "40 mm");
+  const auto pothole = quarter_car_over("bump", "-20 mm");
+  const std::vector<double> a1 = small.column("sprung_acc"), a2 = large.column("sprung_acc"),
+                            a3 = pothole.column("sprung_acc");
+  ASSERT_EQ(a1.size(), a2.size());
+  const double scale = max_abs(a1);
+  EXPECT_GT(scale, 0.1);  // the bump does reach the body
+  for (std::size_t i = 0; i < a1.size(); ++i) {
+    // At the model's rtol of 1e-6 the runs agree to about 2e-4 of the peak.
+    EXPECT_NEAR(a2[i], 2.0 * a1[i], 1e-3 * scale);
+    EXPECT_NEAR(a3[i], -a1[i], 1e-3 * scale);
+  }
+}
+
+TEST(Road, APlankLongerThanItsEdgesIsRequired) {
+  LoadOptions options;
+  options.overrides = {
+      {"road.kind", "plank"}, {"road.bump_length", "0.1 m"}, {"road.edge_length", "0.06 m"}};
+  try {
+    load_model(std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/linear.yaml", options);
+    FAIL() << "a plank shorter than its edges loaded";
+  } catch (const ModelError& error) {
+    EXPECT_NE(std::string(error.what()).find("edge_length"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace hpsim

@@ -24,6 +24,12 @@ class Road final : public ComponentBase<Road> {
       "    w unit white noise sampled every noise_period, joined by a Catmull-Rom cubic\n"
       "    (continuous slope: the road is C2); n0 = 0.1 1/m; solved exactly per sample\n"
       "  kind sine: amplitude sin(2 pi frequency (t - delay) + phase)\n"
+      "  kind bump: one cosine bump on a flat road, z = h (1 - cos(2 pi s))/2 over\n"
+      "    s in [0, 1], s = (V (t - delay) - position) / length; h = bump_height (< 0: a\n"
+      "    pothole), length = bump_length, position = bump_position\n"
+      "  kind plank: a plank of height bump_height and length bump_length at bump_position,\n"
+      "    each edge a half-cosine over edge_length; a one-sided obstacle for roll: set the\n"
+      "    other track's bump_height to 0\n"
       "  delay: a rear axle sees the front's road delayed by its distance / speed\n"
       "  coherence isotropic (iso8608, filtered_noise; none: independent tracks): the track\n"
       "    is coherent with the partner track of partner_seed (a right wheel's with its left\n"
@@ -37,8 +43,9 @@ class Road final : public ComponentBase<Road> {
       "Random numbers depend only on (seed, index): a road is the same in every run.";
 
   explicit Road(Builder& b) {
-    const std::string kind = b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine"},
-                                      "random_steps", "profile kind");
+    const std::string kind =
+        b.choice("kind", {"random_steps", "iso8608", "filtered_noise", "sine", "bump", "plank"},
+                 "random_steps", "profile kind");
     delay_ =
         b.real("delay", "s", 0.0, Bounds::non_negative(), "time delay (axle distance / speed)");
     const auto seed =
@@ -66,6 +73,7 @@ class Road final : public ComponentBase<Road> {
       kind_ = Kind::kHarmonic;
       harmonics_.add(amplitude, 2.0 * std::numbers::pi * frequency, phase - std::numbers::pi / 2);
     }
+    declare_obstacle(b, kind);
   }
 
   template <class S>
@@ -88,6 +96,7 @@ class Road final : public ComponentBase<Road> {
   // curvature jumps there; the steps themselves are sample hits. Step k is at
   // first_step + k period, as the sample hits are, so the end is step_time + rise_time.
   double next_time_event(double t) const override {
+    if (kind_ == Kind::kObstacle) return obstacle_.next_breakpoint(t);
     if (rise_time_ <= 0.0) return kInfinity;
     const double step = std::max(0.0, std::floor((t - first_step_) / period_ + 1e-9));
     const double end = first_step_ + step * period_ + rise_time_;
@@ -95,7 +104,7 @@ class Road final : public ComponentBase<Road> {
   }
 
  private:
-  enum class Kind { kRandomSteps, kHarmonic, kFilteredNoise, kCoherentNoise };
+  enum class Kind { kRandomSteps, kHarmonic, kFilteredNoise, kCoherentNoise, kObstacle };
   struct Coherence {
     bool on = false;
     std::uint64_t partner_seed = 0;
@@ -143,6 +152,7 @@ class Road final : public ComponentBase<Road> {
     while (road_class != kClasses[class_index]) ++class_index;
     const double gd0 = 16e-6 * std::pow(4.0, class_index);
     const double speed = b.real("speed", "m/s", 20.0, Bounds::positive(), "vehicle speed V");
+    speed_ = speed;
     const double n_min =
         b.real("n_min", "1/m", 0.011, Bounds::positive(), "lowest spatial frequency");
     const double n_max =
@@ -188,6 +198,25 @@ class Road final : public ComponentBase<Road> {
     }
   }
 
+  void declare_obstacle(Builder& b, const std::string& kind) {
+    const double height =
+        b.real("bump_height", "m", 0.05, Bounds::any(), "bump or plank height (< 0: a pothole)");
+    const double length =
+        b.real("bump_length", "m", 0.5, Bounds::positive(), "bump or plank length along the road");
+    const double position = b.real("bump_position", "m", 10.0, Bounds::non_negative(),
+                                   "distance from the start to the obstacle");
+    const double edge =
+        b.real("edge_length", "m", 0.05, Bounds::positive(), "plank: length of each edge's ramp");
+    if (kind != "bump" && kind != "plank") return;
+    b.require(kind == "bump" || 2.0 * edge < length, "edge_length",
+              "a plank's two edges must be shorter together than the plank");
+    const double speed = speed_;  // declared with the ISO 8608 parameters
+    kind_ = Kind::kObstacle;
+    b.time_events();
+    obstacle_ = Obstacle(kind == "bump" ? Obstacle::Shape::kCosineBump : Obstacle::Shape::kPlank,
+                         height, delay_ + position / speed, length / speed, edge / speed);
+  }
+
   template <class S>
   RoadPoint point(const Equations<S>& x) const {
     const double t = x.time() - delay_;
@@ -200,6 +229,8 @@ class Road final : public ComponentBase<Road> {
         return noise_.at(t);
       case Kind::kCoherentNoise:
         return coherent_noise_.at(t);
+      case Kind::kObstacle:
+        return obstacle_.at(x.time());
     }
     return {};
   }
@@ -214,11 +245,13 @@ class Road final : public ComponentBase<Road> {
 
   Kind kind_ = Kind::kRandomSteps;
   double delay_ = 0.0;
+  double speed_ = 20.0;
   std::uint64_t seed_ = 1;
   double minimum_ = 0.0, maximum_ = 0.0, period_ = 0.0, first_step_ = 0.0, rise_time_ = 0.0;
   HarmonicSum harmonics_;
   FilteredNoise noise_;
   CoherentFilteredNoise coherent_noise_;
+  Obstacle obstacle_;
   PortId output_, rate_output_;
   ModeId previous_, level_, step_time_, count_;
 };

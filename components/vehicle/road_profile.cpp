@@ -1,8 +1,10 @@
 #include "components/vehicle/road_profile.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 
 #include "components/common/random.hpp"
@@ -143,6 +145,35 @@ RoadPoint CoherentFilteredNoise::at(double t) const {
   const double tau = t - static_cast<double>(k) * own_.period();
   const RoadPoint own = own_.at(t), coherent = coherent_part(k, tau);
   return {own.height + coherent.height, own.rate + coherent.rate};
+}
+
+RoadPoint Obstacle::at(double t) const {
+  const double tau = t - start_;
+  if (tau <= 0.0 || tau >= duration_) return {};
+  const double pi = std::numbers::pi;
+  if (shape_ == Shape::kCosineBump) {
+    const double s = tau / duration_;
+    return {0.5 * height_ * (1.0 - std::cos(2.0 * pi * s)),
+            0.5 * height_ * 2.0 * pi / duration_ * std::sin(2.0 * pi * s)};
+  }
+  // The edge up over [0, edge], down over [duration - edge, duration].
+  const auto half_cosine = [&](double into_edge, double sign) {
+    const double s = into_edge / edge_;
+    return RoadPoint{0.5 * height_ * (1.0 - sign * std::cos(pi * s)),
+                     sign * 0.5 * height_ * pi / edge_ * std::sin(pi * s)};
+  };
+  if (tau < edge_) return half_cosine(tau, 1.0);
+  if (tau > duration_ - edge_) return half_cosine(tau - (duration_ - edge_), -1.0);
+  return {height_, 0.0};
+}
+
+double Obstacle::next_breakpoint(double t) const {
+  const std::array<double, 4> breakpoints = {start_, start_ + edge_, start_ + duration_ - edge_,
+                                             start_ + duration_};
+  for (double time : breakpoints) {
+    if (time > t) return time;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace hpsim

@@ -120,4 +120,24 @@ class CoherentFilteredNoise {
   mutable std::vector<double> coherent_;  // y at the sample times
 };
 
+// One obstacle on a flat road, crossed at speed V from time `start` for `duration` =
+// length / V: a cosine bump (a pothole when the height is negative),
+//   z = h (1 - cos(2 pi s)) / 2,  s = (t - start) / duration,
+// or a plank of height h whose two edges rise and fall as half-cosines over
+// `edge_duration` = edge / V. The curvature jumps at its breakpoints (time events).
+class Obstacle {
+ public:
+  enum class Shape { kCosineBump, kPlank };
+  Obstacle() = default;
+  Obstacle(Shape shape, double height, double start, double duration, double edge_duration)
+      : shape_(shape), height_(height), start_(start), duration_(duration), edge_(edge_duration) {}
+  RoadPoint at(double t) const;
+  // The first breakpoint after t (infinity after the last).
+  double next_breakpoint(double t) const;
+
+ private:
+  Shape shape_ = Shape::kCosineBump;
+  double height_ = 0.0, start_ = 0.0, duration_ = 1.0, edge_ = 0.0;
+};
+
 }  // namespace hpsim
