@@ -63,7 +63,12 @@ function(hpsim_layer name)
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hpsim>)
   target_compile_options(hpsim_${name} PRIVATE ${HPSIM_WARNINGS})
-  target_link_options(hpsim_${name} PRIVATE "LINKER:--no-undefined")
+  # Not in a sanitized build: clang links the sanitizers' runtime into the executable
+  # only, so a shared library's references to it stay undefined until then. The regular
+  # build checks the layers.
+  if(NOT HPSIM_SANITIZE)
+    target_link_options(hpsim_${name} PRIVATE "LINKER:--no-undefined")
+  endif()
   list(TRANSFORM LAYER_LAYERS PREPEND hpsim_)
   target_link_libraries(hpsim_${name} PUBLIC ${LAYER_LAYERS} ${LAYER_PUBLIC}
                                       PRIVATE ${LAYER_PRIVATE})
