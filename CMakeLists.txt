@@ -81,7 +81,10 @@ set(HPSIM_SUNDIALS SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial
 hpsim_layer(core DIRECTORIES framework/core PUBLIC fmt::fmt Eigen3::Eigen
             PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
 hpsim_layer(numerics DIRECTORIES framework/numerics LAYERS core)
-hpsim_layer(netlist DIRECTORIES framework/netlist LAYERS core PRIVATE yaml-cpp)
+hpsim_layer(netlist DIRECTORIES framework/netlist LAYERS core PRIVATE yaml-cpp ${CMAKE_DL_LIBS})
+# A build that is not installed finds its model library in the source tree.
+target_compile_definitions(hpsim_netlist PRIVATE
+  HPSIM_BUILD_MODEL_LIBRARY="${CMAKE_SOURCE_DIR}/models")
 hpsim_layer(assembly DIRECTORIES framework/assembly LAYERS core)
 hpsim_layer(io DIRECTORIES framework/io LAYERS core numerics PRIVATE yaml-cpp)
 hpsim_layer(analysis DIRECTORIES framework/analysis LAYERS core io)
@@ -121,6 +124,8 @@ install(TARGETS ${HPSIM_LIBRARIES} hpsim EXPORT hpsimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS hpsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES tools/hpsim_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/hpsim)
+# The model library, which `subsystem:` paths resolve against (docs/netlist-format.md).
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hpsim/models)
 install(DIRECTORY framework components study DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hpsim
         FILES_MATCHING PATTERN "*.hpp")
 # The solvers' public headers only: the others are internal and include SUNDIALS.

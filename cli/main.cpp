@@ -23,12 +23,14 @@
 #include "framework/assembly/system.hpp"
 #include "framework/core/describe.hpp"
 #include "framework/core/plugin.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/core/units.hpp"
 #include "framework/io/csv_table.hpp"
 #include "framework/io/output_file.hpp"
 #include "framework/io/recorder.hpp"
 #include "framework/io/schematic.hpp"
 #include "framework/io/state_space_file.hpp"
+#include "framework/netlist/model_library.hpp"
 #include "framework/netlist/netlist.hpp"
 #include "framework/numerics/identify.hpp"
 #include "framework/numerics/state_space.hpp"
@@ -622,7 +624,14 @@ int command_identify(const IdentifyOptions& options) {
   return 0;
 }
 
-int command_list() {
+int command_list(bool subsystems) {
+  if (subsystems) {
+    for (const std::string& folder : hpsim::model_library_folders()) {
+      std::cout << "# " << folder << "\n";
+    }
+    for (const std::string& file : hpsim::library_subsystems()) std::cout << file << "\n";
+    return 0;
+  }
   for (const hpsim::ComponentType* type : hpsim::Registry::instance().all()) {
     const std::string& description = type->description;
     const std::string origin = type->origin == "built-in" ? "" : "  [" + type->origin + "]";
@@ -643,10 +652,26 @@ int command_describe(const std::string& type_name, bool all, bool markdown) {
     }
     return 0;
   }
+  if (std::filesystem::path(type_name).extension() == ".yaml") {
+    std::vector<std::string> searched;
+    const std::string file = hpsim::find_model_file(
+        type_name, (std::filesystem::current_path() / "-").string(), &searched);
+    if (file.empty()) {
+      std::cerr << fmt::format("hpsim: error: no subsystem file '{}' (looked for {})\n", type_name,
+                               fmt::join(searched, ", "));
+      return 1;
+    }
+    std::cout << hpsim::describe_subsystem_file(file);
+    return 0;
+  }
   const hpsim::ComponentType* type = hpsim::Registry::instance().find(type_name);
   if (type == nullptr) {
-    std::cerr << fmt::format("hpsim: error: unknown component type '{}' (see `hpsim list`)\n",
-                             type_name);
+    std::vector<std::string> names;
+    for (const hpsim::ComponentType* known : hpsim::Registry::instance().all()) {
+      names.push_back(known->name);
+    }
+    std::cerr << fmt::format("hpsim: error: unknown component type '{}'{} (see `hpsim list`)\n",
+                             type_name, hpsim::did_you_mean(type_name, names));
     return 1;
   }
   std::cout << (markdown ? hpsim::describe_markdown(*type) : hpsim::describe_text(*type));
@@ -731,10 +756,16 @@ int main(int argc, char** argv) {
   add_plugin_option(graph);
 
   CLI::App* list = app.add_subcommand("list", "list the component types");
+  bool list_subsystems = false;
+  list->add_flag("--subsystems", list_subsystems,
+                 "list the subsystem files of the model library (HPSIM_PATH, then the installed "
+                 "one) instead");
   add_plugin_option(list);
 
   CLI::App* describe = app.add_subcommand("describe", "ports, parameters and equations of a type");
-  describe->add_option("type", type_name, "component type, e.g. hydraulic.volume");
+  describe->add_option(
+      "type", type_name,
+      "component type (hydraulic.volume) or subsystem file (dampers/proposed_hpd.yaml)");
   describe->add_flag("--all", all, "every type");
   describe->add_flag("--markdown", markdown, "Markdown, as in docs/components.md");
   add_plugin_option(describe);
@@ -887,7 +918,7 @@ int main(int argc, char** argv) {
       return command_loop(csv_path, period, at_velocity, displacement_column, velocity_column,
                           force_column);
     }
-    return command_list();
+    return command_list(list_subsystems);
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
   } catch (const hpsim::InterruptedError& error) {

@@ -35,6 +35,10 @@ if(NOT HPSIM_SANITIZE)
                    ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/examples/custom_component)
   set_tests_properties(ExampleCustomComponent.BuildsAndRunsAgainstTheInstalledHpsim
                        PROPERTIES TIMEOUT 600)
+  # The installed model library and its search path.
+  add_test(NAME ModelLibrary.InstalledSubsystemsResolveAlongTheSearchPath
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/model_library/test_installed_library.sh
+                   ${CMAKE_BINARY_DIR})
 endif()
 
 # Batch studies end to end: summaries, determinism across -j, MPI and shards, failures,

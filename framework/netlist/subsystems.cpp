@@ -14,6 +14,7 @@
 
 #include "framework/core/suggest.hpp"
 #include "framework/netlist/loader_detail.hpp"
+#include "framework/netlist/model_library.hpp"
 
 namespace hpsim::netlist_detail {
 
@@ -146,8 +147,13 @@ void Loader::instantiate_subsystem(const std::string& name, const YAML::Node& ke
     relative.replace(static_cast<std::size_t>(match.position(0)),
                      static_cast<std::size_t>(match.length(0)), *word);
   }
-  const std::filesystem::path path = std::filesystem::path(file_).parent_path() / relative;
-  const std::string child_file = path.lexically_normal().string();
+  std::vector<std::string> searched;
+  const std::string child_file = find_model_file(relative, file_, &searched);
+  if (child_file.empty()) {
+    fail(file_node, fmt::format("subsystem '{}': no file '{}' on the model search path "
+                                "(looked for {})",
+                                name, relative, join(searched)));
+  }
   // Resolved, so that a link back to a file being loaded (`loop -> .`, then
   // `subsystem: loop/self.yaml`) is the cycle it is and not an endless nesting.
   const std::string identity = file_identity(child_file);
