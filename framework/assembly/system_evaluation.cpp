@@ -388,6 +388,9 @@ void System::outputs(double t, const double* state, const double* yp, double* va
     evaluate_observables(slots_[c], t, y, yp);
     for (int o : outputs_by_component_[c]) values[o] = local_observed_[model_.outputs[o].index];
   }
+  for (std::size_t o = 0; o < output_unknown_.size(); ++o) {
+    if (model_.outputs[o].scale != 1.0) values[o] /= model_.outputs[o].scale;
+  }
 }
 
 }  // namespace hpsim

@@ -36,11 +36,12 @@ enum class OutputSource { kAcross, kObservable, kVariable };
 
 struct Output {
   std::string name;
-  std::string unit;
+  std::string unit;  // as recorded: the SI unit, or the display unit the netlist asked for
   int component = -1;
   OutputSource source = OutputSource::kObservable;
   int index = -1;  // port, observable or variable index
   SourceLocation location;
+  double scale = 1.0;  // the SI value of one `unit`: a recorded value is SI / scale
 };
 
 struct ComponentInstance {

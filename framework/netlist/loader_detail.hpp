@@ -299,6 +299,9 @@ class Loader {
   // `role` names the reference in errors: "output 'az'" when empty.
   Output component_output(const std::string& name, int component, const std::string& item,
                           const YAML::Node& target, const std::string& role = "") const;
+  // An entry of `outputs:`: 'component.item', or {of: component.item, unit: U} to record
+  // it in the unit U (of its dimension).
+  Output resolve_output_entry(const std::string& name, const YAML::Node& entry);
   Output resolve_output(const std::string& name, const YAML::Node& target,
                         const std::string& role = "") const;
   // Resolves what each sampled component of this file observes (Builder::observed_input).

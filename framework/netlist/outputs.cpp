@@ -61,8 +61,46 @@ void Loader::load_outputs(const YAML::Node& node, Model& model) {
   for (const auto& [name, target] : requests) {
     stop_if_interrupted(file_);
     if (!names.insert(name).second) fail(target, fmt::format("duplicate output name '{}'", name));
-    model.outputs.push_back(resolve_output(name, target));
+    model.outputs.push_back(resolve_output_entry(name, target));
   }
+}
+
+Output Loader::resolve_output_entry(const std::string& name, const YAML::Node& entry) {
+  if (!entry.IsMap()) return resolve_output(name, entry);
+  check_map_keys(entry, "output");
+  for (auto it = entry.begin(); it != entry.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (key != "of" && key != "unit") {
+      fail(it->first,
+           fmt::format("output '{}': unknown key '{}' (expected 'of' and 'unit')", name, key));
+    }
+  }
+  if (!entry["of"]) fail(entry, fmt::format("output '{}' needs 'of: component.item'", name));
+  Output output = resolve_output(name, entry["of"]);
+  const YAML::Node unit = entry["unit"];
+  if (!unit) return output;
+  if (!unit.IsScalar()) fail(unit, fmt::format("output '{}': 'unit' must be a unit", name));
+  Quantity display;
+  try {
+    display = parse_unit(unit.Scalar());
+  } catch (const UnitError& error) {
+    fail(unit, fmt::format("output '{}': unit '{}': {}", name, unit.Scalar(), error.what()));
+  }
+  Quantity natural;
+  try {
+    natural = parse_unit(output.unit);
+  } catch (const UnitError&) {
+    fail(unit, fmt::format("output '{}': {} is in '{}', which has no conversion", name,
+                           entry["of"].Scalar(), output.unit));
+  }
+  if (display.dimension != natural.dimension) {
+    fail(unit, fmt::format("output '{}': unit '{}' has dimension {}, but {} is in {}", name,
+                           unit.Scalar(), display.dimension.name(), entry["of"].Scalar(),
+                           natural.dimension.name()));
+  }
+  output.unit = unit.Scalar();
+  output.scale = display.value / natural.value;
+  return output;
 }
 
 // "component.item" in this file, "instance.output" of a subsystem (its named output), or a

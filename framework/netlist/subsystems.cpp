@@ -93,7 +93,7 @@ void Loader::load_subsystem(const YAML::Node& root,
     check_map_keys(outputs, "outputs");
     for (auto it = outputs.begin(); it != outputs.end(); ++it) {
       const std::string name = it->first.Scalar();
-      scope_.outputs.emplace(name, resolve_output(name, it->second));
+      scope_.outputs.emplace(name, resolve_output_entry(name, it->second));
     }
   }
   load_trim(root["trim"], context_.model);
