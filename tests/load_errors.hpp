@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/netlist/netlist.hpp"
+#include "study/study.hpp"
 
 namespace hpsim::testing {
 
@@ -29,6 +30,18 @@ inline void expect_load_error(const std::string& text, const std::string& locati
   for (const std::string& word : words) {
     EXPECT_NE(message.find(word), std::string::npos) << "no '" << word << "' in: " << message;
   }
+}
+
+// The ModelError that loading the study `text` (read as if from `path`) gives; a failure
+// when it loads.
+inline ModelError study_load_error(const std::string& text, const std::string& path) {
+  try {
+    load_study_from_string(text, path);
+  } catch (const ModelError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "the study loaded:\n" << text;
+  return ModelError(SourceLocation{}, "");
 }
 
 }  // namespace hpsim::testing

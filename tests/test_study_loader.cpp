@@ -16,6 +16,7 @@
 #include "framework/core/interruption.hpp"
 #include "framework/core/model.hpp"
 #include "study/study.hpp"
+#include "tests/load_errors.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {
@@ -29,13 +30,7 @@ const std::string kVariant = "  - {name: a, model: ../basics/mass_spring_damper.
 
 // The ModelError that loading `text` gives; fails the test when it loads.
 ModelError load_error(const std::string& text) {
-  try {
-    load_study_from_string(text, kStudyPath);
-  } catch (const ModelError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "the study loaded:\n" << text;
-  return ModelError(SourceLocation{}, "");
+  return testing::study_load_error(text, kStudyPath);
 }
 
 bool contains(const std::string& text, const std::string& part) {

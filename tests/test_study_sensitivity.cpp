@@ -15,6 +15,7 @@
 
 #include "framework/core/model.hpp"
 #include "study/study.hpp"
+#include "tests/load_errors.hpp"
 #include "tests/temporary_folder.hpp"
 
 namespace hpsim {
@@ -32,14 +33,9 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// The ModelError that loading `text` gives; fails the test when it loads.
 ModelError load_error(const std::string& text) {
-  try {
-    load_study_from_string(text, kStudyPath);
-  } catch (const ModelError& error) {
-    return error;
-  }
-  ADD_FAILURE() << "the study loaded:\n" << text;
-  return ModelError(SourceLocation{}, "");
+  return testing::study_load_error(text, kStudyPath);
 }
 
 // The free vibration of models/basics/mass_spring_damper.yaml from x0 = 10 mm at rest,
