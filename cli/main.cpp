@@ -27,6 +27,7 @@
 #include "framework/core/units.hpp"
 #include "framework/io/csv_table.hpp"
 #include "framework/io/output_file.hpp"
+#include "framework/io/png_image.hpp"
 #include "framework/io/recorder.hpp"
 #include "framework/io/schematic.hpp"
 #include "framework/io/state_space_file.hpp"
@@ -257,6 +258,16 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
   return 0;
 }
 
+// Calls `entry(row, column)` for every entry of the Jacobian's pattern.
+template <typename Entry>
+void for_each_jacobian_entry(const hpsim::System& system, Entry entry) {
+  const auto& starts = system.column_starts();
+  const auto& rows = system.row_indices();
+  for (int column = 0; column < system.size(); ++column) {
+    for (auto k = starts[column]; k < starts[column + 1]; ++k) entry(rows[k], column);
+  }
+}
+
 // The Jacobian's pattern as an SVG picture: a dot per entry, rows down, columns across,
 // the nets' rows and columns (the first num_nets) shaded.
 std::string jacobian_spy_svg(const hpsim::System& system) {
@@ -272,15 +283,27 @@ std::string jacobian_spy_svg(const hpsim::System& system) {
       "{6} Jacobian entries (shaded: the nets)</text>\n",
       side + 60, side + 60, side, cell * system.num_nets(), system.model().name, n,
       system.nonzeros());
-  const auto& starts = system.column_starts();
-  const auto& rows = system.row_indices();
-  for (int column = 0; column < n; ++column) {
-    for (auto k = starts[column]; k < starts[column + 1]; ++k) {
-      svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/>\n",
-                         40 + cell * column, 30 + cell * rows[k], cell, cell);
-    }
-  }
+  for_each_jacobian_entry(system, [&](int row, int column) {
+    svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/>\n",
+                       40 + cell * column, 30 + cell * row, cell, cell);
+  });
   return svg + "</svg>\n";
+}
+
+// The same pattern as a PNG picture: square pixels per entry (1 to 6, so that a large
+// system still fits about 900 pixels), a 10-pixel grey margin, the nets' block shaded.
+std::string jacobian_spy_png(const hpsim::System& system) {
+  constexpr int kMargin = 10;
+  const int n = std::max(system.size(), 1);
+  const int cell = std::max(1, std::min(6, 900 / n));
+  hpsim::RgbImage image(cell * n + 2 * kMargin, cell * n + 2 * kMargin, {0x88, 0x88, 0x88});
+  image.fill_rectangle(kMargin, kMargin, cell * n, cell * n, {0xFF, 0xFF, 0xFF});
+  image.fill_rectangle(kMargin, kMargin, cell * system.num_nets(), cell * system.num_nets(),
+                       {0xEE, 0xF3, 0xFB});
+  for_each_jacobian_entry(system, [&](int row, int column) {
+    image.fill_rectangle(kMargin + cell * column, kMargin + cell * row, cell, cell, {0, 0, 0});
+  });
+  return image.png();
 }
 
 // `check -v`: the flattened model, as Modelica tools show theirs.
@@ -308,16 +331,19 @@ void print_assembled_system(const hpsim::Model& model, const hpsim::System& syst
     std::cout << fmt::format("  {:>4}  {}: {}\n", i, hpsim::domain_info(system.net_domain(i)).name,
                              system.variable_name(i));
   }
-  std::map<std::string, int> subsystems;
-  for (const hpsim::ComponentInstance& instance : model.components) {
-    for (std::size_t dot = instance.name.find('.'); dot != std::string::npos;
-         dot = instance.name.find('.', dot + 1)) {
-      ++subsystems[instance.name.substr(0, dot)];
+  std::cout << fmt::format("\nsubsystem instances ({}):\n", model.subsystems.size());
+  for (const hpsim::SubsystemInstance& subsystem : model.subsystems) {
+    std::cout << fmt::format("  {} ({}, at {})\n", subsystem.name, subsystem.file,
+                             subsystem.location.to_string());
+    for (const auto& [name, value] : subsystem.parameters)
+      std::cout << fmt::format("      parameter {} = {}\n", name, value);
+    for (const auto& [name, refs] : subsystem.ports) {
+      std::vector<std::string> members;
+      for (const hpsim::PortRef& ref : refs) members.push_back(model.port_name(ref));
+      std::cout << fmt::format("      port {} -> {}\n", name,
+                               members.empty() ? "(not used by this variant)"
+                                               : fmt::format("{}", fmt::join(members, ", ")));
     }
-  }
-  std::cout << fmt::format("\nsubsystem instances ({}):\n", subsystems.size());
-  for (const auto& [name, components] : subsystems) {
-    std::cout << fmt::format("  {} ({} components)\n", name, components);
   }
 }
 
@@ -337,7 +363,11 @@ int command_check(const std::string& model_path, const LoadOptions& options, boo
       system.size() - differential, system.nonzeros(), system.num_zero_crossings(),
       system.sample_groups().size(), model.outputs.size());
   if (verbose) print_assembled_system(model, system);
-  if (!spy_path.empty()) hpsim::write_file_atomically(spy_path, jacobian_spy_svg(system));
+  if (!spy_path.empty()) {
+    const bool png = std::filesystem::path(spy_path).extension() == ".png";
+    hpsim::write_file_atomically(spy_path,
+                                 png ? jacobian_spy_png(system) : jacobian_spy_svg(system));
+  }
   return 0;
 }
 
@@ -727,11 +757,12 @@ int main(int argc, char** argv) {
   std::string spy_path;
   check->add_flag("-v,--verbose", check_verbose,
                   "list every unknown, equation, net and subsystem instance");
-  check->add_option("--spy", spy_path, "draw the Jacobian's pattern (.svg)")
+  check->add_option("--spy", spy_path, "draw the Jacobian's pattern (.svg or .png)")
       ->check([](const std::string& path) {
-        return std::filesystem::path(path).extension() == ".svg"
+        const auto extension = std::filesystem::path(path).extension();
+        return extension == ".svg" || extension == ".png"
                    ? std::string()
-                   : "the picture's name must end in .svg";
+                   : "the picture's name must end in .svg or .png";
       });
   add_plugin_option(check);
 

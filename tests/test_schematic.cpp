@@ -9,6 +9,7 @@
 #include "framework/io/schematic.hpp"
 #include "framework/netlist/netlist.hpp"
 #include "tests/cli_harness.hpp"
+#include "tests/png_reader.hpp"
 
 namespace hpsim {
 namespace {
@@ -116,9 +117,41 @@ TEST_F(CheckVerboseCli, ListsTheAssembledSystemAndDrawsItsJacobianPattern) {
   // The pattern: a frame, the nets' shade and one square per entry (6).
   const std::string svg = testing::read_text(work() / "pattern.svg");
   EXPECT_EQ(count(svg, "<rect"), 2 + 6);
+  // The same pattern as a PNG: 6-pixel cells inside a 10-pixel margin, black where an
+  // entry is, the nets' 2 x 2 block shaded where there is none.
   result = hpsim({"check", fill, "--spy", "pattern.png"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const testing::DecodedPng png = testing::decode_png(testing::read_text(work() / "pattern.png"));
+  ASSERT_EQ(png.width, 38u);
+  ASSERT_EQ(png.height, 38u);
+  int entries = 0;
+  for (std::uint32_t row = 0; row < 3; ++row) {
+    for (std::uint32_t column = 0; column < 3; ++column) {
+      const std::uint32_t colour = testing::png_pixel(png, 10 + 6 * column + 3, 10 + 6 * row + 3);
+      entries += colour == 0 ? 1 : 0;
+      if (colour != 0) {
+        EXPECT_EQ(colour, row < 2 && column < 2 ? 0xEEF3FBu : 0xFFFFFFu);
+      }
+    }
+  }
+  EXPECT_EQ(entries, 6);
+  EXPECT_EQ(testing::png_pixel(png, 0, 0), 0x888888u);
+  result = hpsim({"check", fill, "--spy", "pattern.jpg"});
   EXPECT_NE(result.exit_code, 0);
-  EXPECT_NE(result.err.find("must end in .svg"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("must end in .svg or .png"), std::string::npos) << result.err;
+}
+
+TEST_F(CheckVerboseCli, ListsEachSubsystemInstanceWithItsParametersAndPorts) {
+  const std::string car = std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/proposed_hpd.yaml";
+  auto result = hpsim({"check", "-v", car, "--set", "damper.precharge=3 MPa"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("\n  damper ("), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("models/dampers/proposed_hpd.yaml, at "), std::string::npos);
+  EXPECT_NE(result.out.find("      parameter precharge = 3e+06 Pa\n"), std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("      port upper -> damper.damper.rod\n"), std::string::npos);
+  EXPECT_NE(result.out.find("      port command -> (not used by this variant)\n"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -137,6 +137,17 @@ struct Trim {
   bool empty() const { return unknowns.empty(); }
 };
 
+// A subsystem instance as loaded: what `hpsim check -v` shows of the flattened model.
+struct SubsystemInstance {
+  std::string name;  // qualified: "front_left.damper"
+  std::string file;
+  SourceLocation location;  // its entry in the instantiating file
+  // Each parameter as the instance resolved it: "2.5e+06 Pa", "C" (a word).
+  std::vector<std::pair<std::string, std::string>> parameters;
+  // Each port and the component ports it stands for.
+  std::vector<std::pair<std::string, std::vector<PortRef>>> ports;
+};
+
 struct Model {
   std::string name;
   std::string file;
@@ -146,6 +157,7 @@ struct Model {
   std::vector<Output> outputs;
   SimulationSettings settings;
   Trim trim;
+  std::vector<SubsystemInstance> subsystems;  // in load order, outer before inner
 
   // Index of the component called `name`, or -1.
   int find_component(const std::string& name) const;

@@ -209,9 +209,9 @@ std::string Dimension::name() const {
   // Checked in order: the first whose dimension matches names it (so "N*m" and not "J" for
   // a torque would need the quantity, which a dimension does not know: energy comes first).
   static constexpr std::string_view kCommonUnits[] = {
-      "Pa",    "N",      "m^3/s",   "m^3", "m^2",   "m/s",      "m/s^2",
-      "N*s/m", "N/m",    "J",       "W",   "kg",    "kg*m^2",   "kg/m^3",
-      "Pa*s",  "m^3/Pa", "rad/s^2", "Hz",  "N*m*s", "Pa*s/m^3", "kg/s"};
+      "Pa",      "N",  "m^3/s", "m^3",      "m^2",    "m/s",     "m/s^2", "N*s/m",
+      "N/m",     "J",  "W",     "kg",       "kg*m^2", "kg/m^3",  "Pa*s",  "m^3/Pa",
+      "rad/s^2", "Hz", "N*m*s", "Pa*s/m^3", "kg/s",   "m^3/s/Pa"};
   for (std::string_view unit : kCommonUnits) {
     if (parse_unit(unit).dimension == *this) return std::string(unit);
   }

@@ -221,6 +221,8 @@ class Loader {
   void load(const YAML::Node& root);
   // A subsystem file, with the parameter values its instance gives (evaluated in the
   // instantiating file) located at `instance` (subsystems.cpp).
+  // A parameter's value as `hpsim check -v` shows it: "0.05 m^3", a word.
+  std::string parameter_text(const std::string& name);
   void load_subsystem(const YAML::Node& root, const std::vector<InstanceValue>& instance_values,
                       const SourceLocation& instance);
   Scope take_scope() { return std::move(scope_); }

@@ -82,11 +82,19 @@ void Loader::load_subsystem(const YAML::Node& root,
   }
   parameters_.evaluate_all();
   record_parameter_lookups();
+  const std::size_t record = context_.model.subsystems.size();
+  context_.model.subsystems.push_back(
+      SubsystemInstance{prefix_.substr(0, prefix_.size() - 1), file_, instance, {}, {}});
+  for (const std::string& name : parameters_.names()) {
+    context_.model.subsystems[record].parameters.emplace_back(name, parameter_text(name));
+  }
   if (!root["components"]) fail(root, "the subsystem has no 'components:' section");
   load_components(root["components"], context_.model);
   load_connections(root["connections"], context_.model);
   resolve_observed_inputs(context_.model);
   load_ports(root["ports"]);
+  for (const auto& [name, refs] : scope_.ports)
+    context_.model.subsystems[record].ports.emplace_back(name, refs);
   if (const YAML::Node outputs = root["outputs"]) {
     if (!outputs.IsMap())
       fail(outputs, "a subsystem's 'outputs:' must be a map {name: component.item}");
@@ -97,6 +105,15 @@ void Loader::load_subsystem(const YAML::Node& root,
     }
   }
   load_trim(root["trim"], context_.model);
+}
+
+std::string Loader::parameter_text(const std::string& name) {
+  if (const std::optional<std::string> word = parameters_.word(name)) return *word;
+  const std::optional<Quantity> value = parameters_.get(name);
+  if (!value) return "(unset)";
+  const std::string unit = value->dimension.name();
+  return unit.empty() || unit == "1" ? fmt::format("{:.6g}", value->value)
+                                     : fmt::format("{:.6g} {}", value->value, unit);
 }
 
 void Loader::load_ports(const YAML::Node& node) {
