@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "components/vehicle/body_attachment.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -45,10 +46,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
     inertia_xz_ = b.real("inertia_xz", "kg*m^2", 0.0, Bounds::any(), "product of inertia");
     b.require(inertia_xz_ * inertia_xz_ < inertia_[0] * inertia_[2], "inertia_xz",
               "makes the inertia tensor not positive definite (needs I_xz^2 < I_xx I_zz)");
-    gravity_ = b.boolean("gravity", true, "weight along world -z") ? kStandardGravity : 0.0;
-    acceleration_outputs_ = b.boolean(
-        "acceleration_outputs", false,
-        "give each attachment a signal output a<k> of its acceleration az<k> (for controllers)");
+    gravity_ = declare_body_gravity(b);
+    acceleration_outputs_ = declare_acceleration_outputs(b);
     world_vertical_ports_ =
         b.choice("z_ports", {"body", "world"}, "body",
                  "direction of the z<k> ports: world vertical or body z") == "world";
@@ -98,19 +97,13 @@ class RigidBody final : public ComponentBase<RigidBody> {
         const std::string direction = a < 2 || !world_vertical_ports_
                                           ? fmt::format("along body {}", axes[a])
                                           : std::string("along world vertical");
-        point.port[a] = b.port(name, Domain::kTranslational,
-                               fmt::format("attachment {}, {}", k + 1, direction));
-        b.imposes_across(point.port[a]);
-        point.force[a] = b.algebraic(fmt::format("f{}", name), "N", 0.0, 1e3,
-                                     fmt::format("force the net applies at {}", name));
+        point.axis[a] =
+            ImposedVelocityPort(b, name, fmt::format("attachment {}, {}", k + 1, direction));
       }
-      point.vertical_acceleration = b.observable(
-          fmt::format("az{}", k + 1), "m/s^2",
-          fmt::format("inertial acceleration of attachment {} along port z{}", k + 1, k + 1));
-      if (acceleration_outputs_) {
-        point.acceleration_output = b.signal_output(fmt::format("a{}", k + 1),
-                                                    fmt::format("az{} as a signal [m/s^2]", k + 1));
-      }
+      point.acceleration = AttachmentAcceleration(
+          b, k + 1,
+          fmt::format("inertial acceleration of attachment {} along port z{}", k + 1, k + 1),
+          acceleration_outputs_);
       points_.push_back(point);
     }
     const char* accelerations[3] = {"ax", "ay", "az"};
@@ -143,19 +136,12 @@ class RigidBody final : public ComponentBase<RigidBody> {
       const S point_velocity[3] = {u + q * o[2] - r * o[1], v + r * o[0] - p * o[2],
                                    w + p * o[1] - q * o[0]};
       S f[3];
-      for (int a = 0; a < 2; ++a) {
-        f[a] = x.value(point.force[a]);
-        x.add_through(point.port[a], f[a]);
-        x.set_residual(point.force[a], x.across(point.port[a]) - point_velocity[a]);
-      }
-      const S vertical_force = x.value(point.force[2]);
-      x.add_through(point.port[2], vertical_force);
+      for (int a = 0; a < 2; ++a) f[a] = point.axis[a].impose(x, point_velocity[a]);
+      const S vertical_force = point.axis[2].impose(x, z_direction[0] * point_velocity[0] +
+                                                           z_direction[1] * point_velocity[1] +
+                                                           z_direction[2] * point_velocity[2]);
       f[2] = S(0.0);
       for (int a = 0; a < 3; ++a) f[a] += vertical_force * z_direction[a];
-      x.set_residual(point.force[2],
-                     x.across(point.port[2]) -
-                         (z_direction[0] * point_velocity[0] + z_direction[1] * point_velocity[1] +
-                          z_direction[2] * point_velocity[2]));
       for (int a = 0; a < 3; ++a) force[a] += f[a];
       moment[0] += o[1] * f[2] - o[2] * f[1];
       moment[1] += o[2] * f[0] - o[0] * f[2];
@@ -210,8 +196,7 @@ class RigidBody final : public ComponentBase<RigidBody> {
           const S centripetal = omega[j] * spin[k] - omega[k] * spin[j];
           along += z_direction[i] * (acceleration[i] + tangential + centripetal);
         }
-        x.observe(point.vertical_acceleration, along);
-        if (acceleration_outputs_) x.set_output(point.acceleration_output, along);
+        point.acceleration.record(x, along);
       }
     }
     if (x.observing()) {
@@ -228,10 +213,8 @@ class RigidBody final : public ComponentBase<RigidBody> {
  private:
   struct Point {
     std::array<double, 3> offset{};
-    PortId port[3];
-    VarId force[3];
-    ObservableId vertical_acceleration;
-    PortId acceleration_output;
+    ImposedVelocityPort axis[3];
+    AttachmentAcceleration acceleration;
   };
 
   double mass_ = 0.0, horizontal_mass_ = 0.0, inertia_xz_ = 0.0, gravity_ = 0.0;
