@@ -1,0 +1,15 @@
+# The roll-plane half car (half_car.yaml) with each proposed HPD on its own, over a 50 mm
+# bump under the left wheel only, started at static equilibrium.
+model: half_car_standalone
+components:
+  car: {subsystem: half_car.yaml, interconnection: link_none}
+outputs:
+  roll: car.roll
+  heave: car.heave
+  roll_acc: car.roll_acc
+  body_az: car.body_az
+  defl_left: car.left.defl
+  defl_right: car.right.defl
+  tyre_load_left: car.left.tyre_load
+  tyre_load_right: car.right.tyre_load
+simulation: {t_end: 2 s, output_interval: 1 ms, rtol: 1e-6, start: equilibrium}
