@@ -4,8 +4,9 @@
 # link of ../interconnected/ between the two dampers' chambers: link_none (each damper on
 # its own) or link_orifices (left rebound to right compression and left compression to
 # right rebound, each through an orifice, as the interconnected truck's axles are).
-# Sources (docs/netlist-format.md, "A roll-plane half car"): ../truck/parameters.yaml for
-# the body, springs, wheels and tyres, ../dampers/parameters.yaml for the dampers.
+# Sources (docs/netlist-format.md, "A new layout: the roll-plane half car"):
+# ../truck/parameters.yaml for the body, springs, wheels and tyres,
+# ../dampers/parameters.yaml for the dampers.
 subsystem: half_car
 include_parameters: ../truck/parameters.yaml
 parameters:
