@@ -68,13 +68,13 @@ class PlanarBody final : public ComponentBase<PlanarBody> {
     const std::string axis = roll ? "y" : "x", other_axis = roll ? "x" : "y";
     std::vector<double> offsets = roll ? ys : xs;
     b.require(!zs.empty(), "points_z", "must list at least one attachment");
-    b.require(offsets.size() == zs.size(), "points_" + axis,
-              fmt::format("a {}-plane body needs points_{} with as many entries as points_z ({})",
-                          plane, axis, zs.size()));
     b.require((roll ? xs : ys).empty(), "points_" + other_axis,
               fmt::format("a {}-plane body has its attachments at points_{} and points_z; "
                           "points_{} is for plane: {}",
                           plane, axis, other_axis, roll ? "pitch" : "roll"));
+    b.require(offsets.size() == zs.size(), "points_" + axis,
+              fmt::format("a {}-plane body needs points_{} with as many entries as points_z ({})",
+                          plane, axis, zs.size()));
     if (b.describing()) offsets.resize(zs.size(), 0.0);
 
     vertical_velocity_ = b.differential("w", "m/s", w0, 1.0, "vertical velocity of the CG");
