@@ -141,6 +141,33 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/hpsimConfig.cmake ${CMAKE_BINARY_DIR}/hpsimConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hpsim)
 
+# The Python package (docs/python.md), when pybind11 is there. Not in a sanitized build:
+# Python is not built with the sanitizers, whose runtime would have to be preloaded.
+if(NOT HPSIM_SANITIZE)
+  if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  option(HPSIM_PYTHON "Build the Python package (pybind11)" ON)
+elseif(HPSIM_SANITIZE)
+  set(HPSIM_PYTHON OFF)
+  message(STATUS "hpsim: no Python package in a sanitized build")
+else()
+  set(HPSIM_PYTHON OFF)
+  message(STATUS "hpsim: pybind11 not found (apt-get install pybind11-dev): no Python package")
+endif()
+if(HPSIM_PYTHON)
+  # Where `cmake --install` puts the package, under the prefix: the folder Debian's python3
+  # reads for that prefix (/usr/local/lib/python3.X/dist-packages by default).
+  set(HPSIM_PYTHON_INSTALL_DIR
+      "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+      CACHE STRING "Install folder of the Python package, relative to the prefix")
+  add_subdirectory(python)
+endif()
+
 if(HPSIM_BUILD_TESTS OR HPSIM_FUZZ)
   enable_testing()
 endif()

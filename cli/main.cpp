@@ -440,29 +440,6 @@ struct LinearizeOptions {
   std::string save;                  // state-space file to write
 };
 
-// The signal net that output port `reference` ("drive_command.y") drives.
-int input_net(const hpsim::Model& model, const hpsim::System& system,
-              const std::string& reference) {
-  const std::size_t dot = reference.rfind('.');
-  const int component =
-      dot == std::string::npos ? -1 : model.find_component(reference.substr(0, dot));
-  if (component < 0) {
-    throw CLI::ValidationError(
-        "--input",
-        fmt::format("'{}' is not 'component.port' of a component of {}", reference, model.name));
-  }
-  const hpsim::Declaration& declaration = model.components[component].component->declaration();
-  const int port = declaration.find_port(reference.substr(dot + 1));
-  if (port < 0 || declaration.ports[port].direction != hpsim::PortDirection::kOutput) {
-    throw CLI::ValidationError(
-        "--input", fmt::format("'{}': component '{}' ({}) has no signal output '{}'", reference,
-                               model.components[component].name,
-                               model.components[component].type->name, reference.substr(dot + 1)));
-  }
-  const hpsim::Output net{reference, "1", component, hpsim::OutputSource::kAcross, port, {}};
-  return system.output_unknown(net);
-}
-
 void print_matrix(const char* name, const Eigen::MatrixXd& matrix) {
   std::cout << fmt::format("{} ({} x {}):\n", name, matrix.rows(), matrix.cols());
   for (Eigen::Index i = 0; i < matrix.rows(); ++i) {
@@ -506,22 +483,18 @@ int command_linearize(const std::string& model_path, const LoadOptions& load_opt
   if (options.inputs.empty() && options.outputs.empty() && options.save.empty()) return 0;
 
   std::vector<int> inputs;
-  for (const std::string& reference : options.inputs)
-    inputs.push_back(input_net(model, system, reference));
   std::vector<hpsim::Output> outputs;
-  for (const std::string& name : options.outputs) {
-    const auto found = std::find_if(model.outputs.begin(), model.outputs.end(),
-                                    [&](const hpsim::Output& o) { return o.name == name; });
-    if (found == model.outputs.end()) {
-      std::vector<std::string> available;
-      for (const auto& output : model.outputs) available.push_back(output.name);
-      throw CLI::ValidationError(
-          "--output", fmt::format("'{}' is not an output of {} (outputs: {})", name, model.name,
-                                  fmt::join(available, ", ")));
-    }
-    outputs.push_back(*found);
+  try {
+    for (const std::string& reference : options.inputs)
+      inputs.push_back(hpsim::driven_signal_net(system, reference));
+  } catch (const std::invalid_argument& error) {
+    throw CLI::ValidationError("--input", error.what());
   }
-  if (options.outputs.empty()) outputs = model.outputs;
+  try {
+    outputs = hpsim::outputs_named(model, options.outputs);
+  } catch (const std::invalid_argument& error) {
+    throw CLI::ValidationError("--output", error.what());
+  }
   hpsim::StateSpaceModel linear = hpsim::linear_state_space(system, t, y, yp, inputs, outputs);
   linear.source = fmt::format("hpsim linearize {} at t = {:g} s", model_path, t);
   if (!options.discrete.empty()) {

@@ -47,11 +47,13 @@ void check_limits(const CallbackData& data, double t) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - data.wall_start).count();
   if (elapsed > data.max_wall) {
-    throw SimulationError(fmt::format(
-        "simulation stopped at t = {:.9g} s: wall-time limit of {:g} s reached\nhint: the step "
-        "may have collapsed (see `hpsim run` statistics of a shorter run), or raise the limit "
-        "(--max-wall, or the study's max_wall setting)",
-        t, data.max_wall));
+    throw SimulationError(
+        fmt::format(
+            "simulation stopped at t = {:.9g} s: wall-time limit of {:g} s reached\nhint: the step "
+            "may have collapsed (see `hpsim run` statistics of a shorter run), or raise the limit "
+            "(--max-wall, or the study's max_wall setting)",
+            t, data.max_wall),
+        t, {});
   }
 }
 

@@ -1,6 +1,7 @@
 // What the integrator reports when a run fails: the time, IDA's error, the variables and
 // components most responsible, and a hint for the likely cause.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <ida/ida.h>
 
 #include <algorithm>
@@ -57,16 +58,18 @@ std::string hint_for(int flag) {
 }  // namespace
 
 void Integrator::fail_chattering(double t, const std::vector<int>& found) {
-  std::string names;
+  std::vector<std::string> crossings;
   for (std::size_t i = 0; i < found.size(); ++i) {
-    if (found[i] != 0)
-      names += (names.empty() ? "" : ", ") + system_.zero_crossing_name(static_cast<int>(i));
+    if (found[i] != 0) crossings.push_back(system_.zero_crossing_name(static_cast<int>(i)));
   }
-  throw SimulationError(fmt::format(
-      "simulation failed at t = {:.9g} s: more than {} events at one instant (chattering) in "
-      "zero crossing(s) {}\nhint: add hysteresis to the switching component, or check that its "
-      "mode change moves the zero-crossing function away from zero",
-      t, kMaxEventsAtOneInstant, names));
+  const std::string names = fmt::format("{}", fmt::join(crossings, ", "));
+  throw SimulationError(
+      fmt::format(
+          "simulation failed at t = {:.9g} s: more than {} events at one instant (chattering) in "
+          "zero crossing(s) {}\nhint: add hysteresis to the switching component, or check that its "
+          "mode change moves the zero-crossing function away from zero",
+          t, kMaxEventsAtOneInstant, names),
+      t, crossings);
 }
 
 void Integrator::fail(int flag, const std::string& stage) {
@@ -77,16 +80,20 @@ void Integrator::fail(int flag, const std::string& stage) {
       std::rethrow_exception(data_.exception);
     } catch (const ComponentError& error) {
       // The component names the time it was evaluated at; IDA's is the last step.
-      throw SimulationError(fmt::format(
-          "simulation failed during {}: {}\n  (the last accepted step was at t = {:.9g} s)", stage,
-          error.what(), t_now));
+      throw SimulationError(
+          fmt::format(
+              "simulation failed during {}: {}\n  (the last accepted step was at t = {:.9g} s)",
+              stage, error.what(), t_now),
+          t_now, {});
     }
   }
   std::string text =
       fmt::format("simulation failed at t = {:.9g} s during {}: {}", t_now, stage, flag_name(flag));
   // A non-finite value is the cause whatever IDA's flag says: it goes first.
+  std::vector<std::string> culprits;
   const auto& bad = system_.first_non_finite();
   if (bad) {
+    culprits.push_back(bad->component);
     text +=
         bad->column.empty()
             ? fmt::format("\n  non-finite residual at t = {:.9g} s in component '{}' ({})",
@@ -96,7 +103,7 @@ void Integrator::fail(int flag, const std::string& stage) {
                   bad->time, bad->component, bad->row, bad->column);
   }
   if (!data_.last_ida_message.empty()) text += "\n  IDA: " + data_.last_ida_message;
-  text += largest_errors();
+  text += largest_errors(culprits);
   for (const RangeViolation& violation : range_checks_.violations())
     text += "\n  earlier, outside its physical range: " + violation.message();
   const std::vector<double> y(y_data(), y_data() + system_.size());
@@ -143,7 +150,7 @@ void Integrator::fail(int flag, const std::string& stage) {
   } else {
     text += "\nhint: " + hint_for(flag);
   }
-  throw SimulationError(text);
+  throw SimulationError(text, t_now, culprits);
 }
 
 // "flow, force or torque): 'spring.b', 'cyl.rebound'", or "" when every port is connected.
@@ -157,7 +164,7 @@ std::string Integrator::unconnected_ports() const {
 }
 
 // The variables with the largest weighted local error estimate.
-std::string Integrator::largest_errors() {
+std::string Integrator::largest_errors(std::vector<std::string>& culprits) {
   const int n = system_.size();
   const UniqueVector errors(new_serial_vector(n, context_.get()));
   std::string text;
@@ -175,6 +182,7 @@ std::string Integrator::largest_errors() {
       for (int k = 0; k < shown && weighted(order[k]) > 0; ++k) {
         const int i = order[k];
         const std::string owner = system_.variable_owner(i);
+        culprits.push_back(system_.variable_name(i));
         text += fmt::format("\n    {:.3g}  {}{} = {:.6g}", weighted(i), system_.variable_name(i),
                             owner.empty() ? "" : " (component '" + owner + "')", y_data()[i]);
       }

@@ -70,7 +70,8 @@ class Integrator {
   [[noreturn]] void fail_chattering(double t, const std::vector<int>& found);
   [[noreturn]] void fail(int flag, const std::string& stage);
   std::string unconnected_ports() const;
-  std::string largest_errors();
+  // Also adds the unknowns it lists to `culprits`.
+  std::string largest_errors(std::vector<std::string>& culprits);
 
   System& system_;
   const SimulationSettings& settings_;

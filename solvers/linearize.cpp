@@ -276,4 +276,42 @@ std::optional<std::string> singular_unknowns(System& system, double t, const std
                      fmt::join(names, "; "));
 }
 
+int driven_signal_net(const System& system, const std::string& reference) {
+  const Model& model = system.model();
+  const std::size_t dot = reference.rfind('.');
+  const int component =
+      dot == std::string::npos ? -1 : model.find_component(reference.substr(0, dot));
+  if (component < 0) {
+    throw std::invalid_argument(
+        fmt::format("'{}' is not 'component.port' of a component of {}", reference, model.name));
+  }
+  const Declaration& declaration = model.components[component].component->declaration();
+  const int port = declaration.find_port(reference.substr(dot + 1));
+  if (port < 0 || declaration.ports[port].direction != PortDirection::kOutput) {
+    throw std::invalid_argument(fmt::format("'{}': component '{}' ({}) has no signal output '{}'",
+                                            reference, model.components[component].name,
+                                            model.components[component].type->name,
+                                            reference.substr(dot + 1)));
+  }
+  const Output net{reference, "1", component, OutputSource::kAcross, port, {}};
+  return system.output_unknown(net);
+}
+
+std::vector<Output> outputs_named(const Model& model, const std::vector<std::string>& names) {
+  if (names.empty()) return model.outputs;
+  std::vector<Output> outputs;
+  for (const std::string& name : names) {
+    const auto found = std::find_if(model.outputs.begin(), model.outputs.end(),
+                                    [&](const Output& output) { return output.name == name; });
+    if (found == model.outputs.end()) {
+      std::vector<std::string> available;
+      for (const Output& output : model.outputs) available.push_back(output.name);
+      throw std::invalid_argument(fmt::format("'{}' is not an output of {} (outputs: {})", name,
+                                              model.name, fmt::join(available, ", ")));
+    }
+    outputs.push_back(*found);
+  }
+  return outputs;
+}
+
 }  // namespace hpsim

@@ -54,6 +54,14 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
 // equilibration (at most `most`); empty when its rows are independent.
 std::vector<int> dependent_rows(Eigen::MatrixXd matrix, std::size_t most);
 
+// The signal net that output port `reference` ("drive_command.y") drives: an input of
+// linear_state_space(). Throws std::invalid_argument naming what is wrong with it.
+int driven_signal_net(const System& system, const std::string& reference);
+
+// The model's outputs called `names`, in that order; all of them when `names` is empty.
+// Throws std::invalid_argument for a name that is not an output, listing the outputs.
+std::vector<Output> outputs_named(const Model& model, const std::vector<std::string>& names);
+
 std::optional<std::string> singular_unknowns(System& system, double t, const std::vector<double>& y,
                                              const std::vector<double>& yp);
 

@@ -107,12 +107,14 @@ void RangeChecks::record_violation(std::size_t check_index, double t, double val
   violation.value = violation.worst_value = value;
   violation.steps = 1;
   if (policy_ == ViolationPolicy::kError) {
-    throw SimulationError(fmt::format(
-        "simulation stopped at t = {:.9g} s: {}\nhint: the model has left the range its "
-        "equations hold in; look at what drives it there (a flow drawn from a closed volume, "
-        "a load beyond what the design carries, a parameter far from its usual value). With "
-        "on_violation: warn the run goes on and lists every variable that leaves its range",
-        t, violation.message()));
+    throw SimulationError(
+        fmt::format(
+            "simulation stopped at t = {:.9g} s: {}\nhint: the model has left the range its "
+            "equations hold in; look at what drives it there (a flow drawn from a closed volume, "
+            "a load beyond what the design carries, a parameter far from its usual value). With "
+            "on_violation: warn the run goes on and lists every variable that leaves its range",
+            t, violation.message()),
+        t, {violation.component});
   }
   index = static_cast<int>(violations_.size());
   violations_.push_back(violation);

@@ -7,9 +7,11 @@
 // output interval.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/assembly/system.hpp"
@@ -76,10 +78,22 @@ class RunMonitor {
 };
 
 // The integration failed; what() holds the time, IDA's error, the variables and
-// components most responsible, and a hint.
+// components most responsible, and a hint. When the failure has a time, time() is it and
+// culprits() names what what() blames: the unknowns with the largest error, the component
+// with a non-finite value or that left its range, the chattering zero crossings.
 class SimulationError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SimulationError(const std::string& message)
+      : SimulationError(message, std::numeric_limits<double>::quiet_NaN(), {}) {}
+  SimulationError(const std::string& message, double time, std::vector<std::string> culprits)
+      : std::runtime_error(message), time_(time), culprits_(std::move(culprits)) {}
+  // NaN when the failure is not at a time of the run (a start that cannot begin).
+  double time() const { return time_; }
+  const std::vector<std::string>& culprits() const { return culprits_; }
+
+ private:
+  double time_;
+  std::vector<std::string> culprits_;
 };
 
 // Integrates `system` over model.settings, recording outputs into `sink`. Throws

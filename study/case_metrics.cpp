@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <stdexcept>
 
 #include "framework/analysis/comfort.hpp"
@@ -80,6 +81,20 @@ double loop_value(const std::string& statistic, const DamperLoopMetrics& loop) {
 }
 
 }  // namespace
+
+bool computes_statistic(const std::string& statistic) {
+  static const std::set<std::string> plain = {"rms",    "mean",         "min",         "max",
+                                              "absmax", "crest_factor", "peak_to_peak"};
+  static const std::set<std::string> loops = {"loop_energy",
+                                              "loop_force_mode1",
+                                              "loop_force_mode2",
+                                              "loop_force_mode3",
+                                              "loop_force_mode4",
+                                              "loop_hysteresis_rebound",
+                                              "loop_hysteresis_compression"};
+  return plain.count(statistic) != 0 || loops.count(statistic) != 0 || is_weighted(statistic) ||
+         percentile_of(statistic).has_value();
+}
 
 std::string metric_problem(const MetricSpec& metric, const Model& model) {
   try {

@@ -18,6 +18,9 @@
 
 namespace hpsim::study_detail {
 
+// Whether CaseMetrics computes `statistic` ("rms", "wk_rms", "p95", "loop_energy", ...).
+bool computes_statistic(const std::string& statistic);
+
 // What can be known to be wrong with `metric` before `model` runs, as "metric 'name':
 // ...": an output the model does not record, a loop statistic without the rig's
 // displacement and velocity, an output interval too coarse for a weighting; "" if nothing.

@@ -80,3 +80,25 @@ endif()
 add_test(NAME Progress.ARunShowsItsProgressOnATerminalOnly
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_progress_line.py
                  $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})
+# The Python package (docs/python.md) against the CLI, and its example in a light form.
+if(HPSIM_PYTHON)
+  set(HPSIM_PYTHON_TEST_ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+      "PYTHONDONTWRITEBYTECODE=1"
+      "HPSIM_CLI=$<TARGET_FILE:hpsim_cli>"
+      "HPSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+      "HPSIM_GAIN_PLUGIN=$<TARGET_FILE:hpsim_test_gain_plugin>")
+  add_test(NAME Python.PackageAgainstTheCli
+           COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME Python.PrechargeSweepExampleRuns
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/examples/python/precharge_sweep.py
+                   ${CMAKE_BINARY_DIR}/python_precharge_sweep.png)
+  set_tests_properties(Python.PackageAgainstTheCli Python.PrechargeSweepExampleRuns PROPERTIES
+                       ENVIRONMENT "${HPSIM_PYTHON_TEST_ENVIRONMENT};HPSIM_EXAMPLE_T_END=1 s"
+                       TIMEOUT 300)
+  add_test(NAME Python.InstalledPackageImportsAndRuns
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/test_installed_package.sh ${CMAKE_BINARY_DIR}
+                   ${HPSIM_PYTHON_INSTALL_DIR})
+  add_dependencies(hpsim_tests _hpsim)
+endif()

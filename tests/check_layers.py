@@ -26,6 +26,9 @@ ALLOWED = {
     "study": ["core", "numerics", "netlist", "assembly", "io", "analysis", "solvers", "study"],
     "cli": ["core", "numerics", "netlist", "assembly", "io", "analysis", "solvers", "study",
             "cli"],
+    # The Python package: the CLI's peer, over the same layers.
+    "python": ["core", "numerics", "netlist", "assembly", "io", "analysis", "solvers", "study",
+               "python"],
 }
 # Where each layer's files are: the longest matching prefix wins.
 FOLDERS = {
@@ -39,6 +42,7 @@ FOLDERS = {
     "solvers/": "solvers",
     "study/": "study",
     "cli/": "cli",
+    "python/": "python",
 }
 # Folders that may use SUNDIALS directly besides solvers/.
 SUNDIALS_ALLOWED = ("solvers/", "tests/", "bench/")
@@ -58,7 +62,8 @@ def layer_of(path):
 
 
 def source_files(root):
-    for folder in ["framework", "components", "solvers", "study", "cli", "tests", "bench"]:
+    for folder in ["framework", "components", "solvers", "study", "cli", "python", "tests",
+                   "bench"]:
         for directory, _, names in os.walk(os.path.join(root, folder)):
             for name in sorted(names):
                 if name.endswith(SOURCE_SUFFIXES):
@@ -108,7 +113,7 @@ def cmake_faults(root):
                 links.append(word)
         declared[name] = links
     for layer, allowed in ALLOWED.items():
-        if layer == "cli":
+        if layer in ("cli", "python"):
             continue
         if layer not in declared:
             faults.append(f"CMakeLists.txt: no hpsim_layer({layer} ...) target")

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -9,6 +10,7 @@
 
 #include "framework/core/component.hpp"
 #include "framework/core/registry.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 
@@ -137,6 +139,16 @@ struct Trim {
   bool empty() const { return unknowns.empty(); }
 };
 
+// A parameter of the netlist (its `parameters:` and `include_parameters:` files) or of a
+// subsystem instance's file, under the name `--set` replaces it by.
+struct ModelParameter {
+  std::string name;               // qualified: "k_s", "damper.precharge"
+  std::string text;               // as written, or as --set or the instance gave it
+  std::optional<Quantity> value;  // SI; empty for a word ("filtered_noise")
+  std::string comment;            // what the file says of it on its line ("sprung mass")
+  SourceLocation location;        // where its value comes from
+};
+
 struct Model {
   std::string name;
   std::string file;
@@ -146,6 +158,8 @@ struct Model {
   std::vector<Output> outputs;
   SimulationSettings settings;
   Trim trim;
+  // In load order: the top level's first, then each subsystem instance's.
+  std::vector<ModelParameter> parameters;
 
   // Index of the component called `name`, or -1.
   int find_component(const std::string& name) const;

@@ -36,6 +36,8 @@ SourceLocation at_offset(SourceLocation where, std::size_t offset);
 // A file as the file system resolves it (links, ".."), or `path` as given when that fails.
 std::string file_identity(const std::string& path);
 std::shared_ptr<const std::vector<std::string>> lines_of(const std::string& text);
+// The comment ("# ...") that ends the line of the value at `where`, without its '#'.
+std::string comment_at(const std::vector<std::string>& lines, const SourceLocation& where);
 
 bool is_identifier(const std::string& name);
 std::string join(const std::vector<std::string>& items);
@@ -149,12 +151,13 @@ class ModelParameters {
     ValueSource source;
     std::optional<Quantity> value;
     bool evaluating = false;
+    std::string comment;  // of its declaration, kept when --set or an instance changes it
   };
 
   explicit ModelParameters(Loader& loader) : loader_(loader) {}
-  void add(const std::string& name, ValueSource source) {
+  void add(const std::string& name, ValueSource source, std::string comment = "") {
     if (entries_.count(name) == 0) declared_.push_back(name);
-    entries_[name] = Entry{std::move(source), std::nullopt, false};
+    entries_[name] = Entry{std::move(source), std::nullopt, false, std::move(comment)};
     words_.clear();
   }
   bool contains(const std::string& name) const { return entries_.count(name) != 0; }
@@ -262,6 +265,8 @@ class Loader {
   // Fills the lookups (load_model_with_lookups) that name a parameter of this file: "ms" at
   // the top level, "damper.piston_diameter" in the subsystem instance `damper`.
   void record_parameter_lookups();
+  // Adds this file's parameters, evaluated, to the model's list (Model::parameters).
+  void record_model_parameters();
   void check_overrides_consumed(const Model& model);
 
   // fluid.cpp

@@ -29,6 +29,7 @@ void Loader::load(const YAML::Node& root) {
   apply_parameter_overrides();
   parameters_.evaluate_all();
   record_parameter_lookups();
+  record_model_parameters();
   load_fluid(root["fluid"], model);
   if (!root["components"]) fail(root, "the netlist has no 'components:' section");
   load_components(root["components"], model);

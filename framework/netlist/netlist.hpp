@@ -15,9 +15,10 @@ struct LoadOptions {
   // `--set name=value`: a model parameter ("ms") or a component parameter
   // ("body.mass"); the value is netlist text ("2000 kg").
   std::vector<std::pair<std::string, std::string>> overrides;
-  std::optional<double> t_end;     // overrides simulation.t_end
-  std::optional<double> max_wall;  // overrides simulation.max_wall [s]
-  bool strict = false;             // --strict: on_violation is error whatever the netlist says
+  std::optional<double> t_end;            // overrides simulation.t_end
+  std::optional<double> output_interval;  // overrides simulation.output_interval [s], > 0
+  std::optional<double> max_wall;         // overrides simulation.max_wall [s]
+  bool strict = false;  // --strict: on_violation is error whatever the netlist says
 };
 
 // Throws ModelError naming file:line:column for every error in the netlist.

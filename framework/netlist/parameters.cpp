@@ -191,8 +191,9 @@ void Loader::include_parameters(const YAML::Node& node) {
     const std::filesystem::path path = std::filesystem::path(file_).parent_path() / entry.Scalar();
     // A copy: the loader's reading of a node may mark it (yaml-cpp's lookups), and the
     // same file's node serves every instance.
-    const YAML::Node included =
-        parsed_file(path.string(), "parameter", where(entry), std::string()).root;
+    const ParsedFile& parsed = parsed_file(path.string(), "parameter", where(entry), std::string());
+    const YAML::Node included = parsed.root;
+    const std::shared_ptr<const std::vector<std::string>> included_lines = parsed.lines;
     if (!included.IsMap()) {
       throw ModelError(SourceLocation{path.string(), 1, 1},
                        "a parameter file must be a map of name: value");
@@ -212,8 +213,9 @@ void Loader::include_parameters(const YAML::Node& node) {
         throw ModelError(location_of(path.string(), it->second),
                          fmt::format("parameter '{}' must be a value", name));
       }
-      parameters_.add(name, ValueSource{it->second.Scalar(), location_of(path.string(), it->second),
-                                        it->second});
+      const SourceLocation value_location = location_of(path.string(), it->second);
+      parameters_.add(name, ValueSource{it->second.Scalar(), value_location, it->second},
+                      comment_at(*included_lines, value_location));
     }
   }
 }
@@ -229,7 +231,9 @@ void Loader::load_parameters(const YAML::Node& node) {
         fail(it->first, fmt::format("'{}' is not a valid parameter name", name));
       if (!it->second.IsScalar())
         fail(it->second, fmt::format("parameter '{}' must be a value", name));
-      parameters_.add(name, value_source(it->second));
+      ValueSource source = value_source(it->second);
+      std::string comment = comment_at(*lines_, source.where);
+      parameters_.add(name, std::move(source), std::move(comment));
     }
   }
 }
@@ -262,6 +266,19 @@ void Loader::record_parameter_lookups() {
     lookup.found = true;
     lookup.text = parameters_.entry(local).source.text;
     if (!parameters_.word(local)) lookup.value = parameters_.get(local);
+  }
+}
+
+void Loader::record_model_parameters() {
+  for (const std::string& name : parameters_.names()) {
+    ModelParameter parameter;
+    parameter.name = prefix_ + name;
+    const ModelParameters::Entry& entry = parameters_.entry(name);
+    parameter.text = entry.source.text;
+    parameter.comment = entry.comment;
+    parameter.location = entry.source.where;
+    if (!parameters_.word(name)) parameter.value = parameters_.get(name);
+    context_.model.parameters.push_back(std::move(parameter));
   }
 }
 

@@ -184,6 +184,7 @@ void Loader::load_simulation(const YAML::Node& node, Model& model) {
     }
   }
   if (options_.t_end) settings.t_end = *options_.t_end;
+  if (options_.output_interval) settings.output_interval = *options_.output_interval;
   if (options_.max_wall) settings.max_wall = *options_.max_wall;
   if (options_.strict) settings.on_violation = ViolationPolicy::kError;
   if (!(settings.t_end > settings.t_start)) {

@@ -82,6 +82,7 @@ void Loader::load_subsystem(const YAML::Node& root,
   }
   parameters_.evaluate_all();
   record_parameter_lookups();
+  record_model_parameters();
   if (!root["components"]) fail(root, "the subsystem has no 'components:' section");
   load_components(root["components"], context_.model);
   load_connections(root["connections"], context_.model);

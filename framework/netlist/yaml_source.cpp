@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -48,6 +49,16 @@ std::shared_ptr<const std::vector<std::string>> lines_of(const std::string& text
   std::istringstream stream(text);
   for (std::string line; std::getline(stream, line);) lines->push_back(line);
   return lines;
+}
+
+std::string comment_at(const std::vector<std::string>& lines, const SourceLocation& where) {
+  const int line = where.line - 1;
+  if (line < 0 || line >= static_cast<int>(lines.size())) return "";
+  const std::string& text = lines[line];
+  const std::size_t hash = text.find(" #", static_cast<std::size_t>(std::max(where.column - 1, 0)));
+  if (hash == std::string::npos) return "";
+  const std::size_t start = text.find_first_not_of(' ', hash + 2);
+  return start == std::string::npos ? "" : text.substr(start);
 }
 
 ValueSource Loader::value_source(const YAML::Node& node) const {
