@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -126,34 +128,33 @@ LoadOptions make_options(const std::vector<std::string>& settings, const std::st
 
 void warn(const std::string& message) { std::cerr << "hpsim: warning: " << message << "\n"; }
 
-// On a terminal, a line on stderr that follows a run: simulated time against t_end, the
-// real-time factor and the time left, redrawn at most four times a second and cleared at
-// the end. A sink in the outputs' chain (it passes every record on to `next`): it sees the
-// run's time at each output, which is all it needs.
-class ProgressLine final : public hpsim::OutputSink {
+// One line on a terminal's stderr that says where a long command is: redrawn at most four
+// times a second, cleared before anything else goes to stderr and at the end; nothing at
+// all when not shown (off a terminal, or -q). Callers serialize their calls.
+class StatusLine {
  public:
-  ProgressLine(double t_start, double t_end, bool shown, hpsim::OutputSink* next)
-      : t_start_(t_start), t_end_(t_end), shown_(shown), next_(next) {}
-  ~ProgressLine() override { clear(); }
+  explicit StatusLine(bool shown) : shown_(shown) {}
+  StatusLine(const StatusLine&) = delete;
+  StatusLine& operator=(const StatusLine&) = delete;
+  ~StatusLine() { clear(); }
 
-  void record(double t, std::span<const double> values) override {
-    if (next_ != nullptr) next_->record(t, values);
+  // Shown on a terminal's stderr unless `quiet`.
+  static bool wanted(bool quiet) { return !quiet && ::isatty(STDERR_FILENO) != 0; }
+
+  // Draws the line `text()` gives, unless it was drawn less than 250 ms ago.
+  void draw(const std::function<std::string()>& text) {
     if (!shown_) return;
     const auto now = std::chrono::steady_clock::now();
     if (drawn_ && now - last_drawn_ < std::chrono::milliseconds(250)) return;
     last_drawn_ = now;
-    const double wall = std::chrono::duration<double>(now - started_).count();
-    const double done = std::clamp((t - t_start_) / (t_end_ - t_start_), 0.0, 1.0);
-    const std::string rate =
-        done > 0.0 && wall > 0.0 ? fmt::format(", {:.3g}x real time", (t - t_start_) / wall) : "";
-    const std::string left =
-        done > 0.0 ? fmt::format(", {:.0f} s left", wall * (1.0 - done) / done) : "";
-    std::cerr << fmt::format("\r\033[Khpsim: t = {:.4g} / {:g} s ({:.0f} %){}{}", t, t_end_,
-                             100.0 * done, rate, left)
-              << std::flush;
+    std::cerr << "\r\033[Khpsim: " << text() << std::flush;
     drawn_ = true;
   }
-
+  // A line of its own on stderr, above the status line (which the next draw() redraws).
+  void print(const std::string& line) {
+    clear();
+    std::cerr << line << "\n" << std::flush;
+  }
   // Before anything else goes to stderr, and at the end.
   void clear() {
     if (!drawn_) return;
@@ -162,13 +163,73 @@ class ProgressLine final : public hpsim::OutputSink {
   }
 
  private:
-  double t_start_, t_end_;
   bool shown_;
-  hpsim::OutputSink* next_;
   bool drawn_ = false;
-  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_drawn_;
 };
+
+// "12 s", "3 min" or "2.5 h" of time left; "" when it is not known yet.
+std::string time_left(double seconds) {
+  if (!std::isfinite(seconds)) return "";
+  if (seconds < 120.0) return fmt::format("{:.0f} s", seconds);
+  if (seconds < 7200.0) return fmt::format("{:.0f} min", seconds / 60.0);
+  return fmt::format("{:.1f} h", seconds / 3600.0);
+}
+
+// A run's progress on its StatusLine: simulated time against t_end, the real-time factor
+// and the time left. A sink in the outputs' chain (it passes every record on to `next`):
+// it sees the run's time at each output, which is all it needs.
+class ProgressLine final : public hpsim::OutputSink {
+ public:
+  ProgressLine(double t_start, double t_end, bool shown, hpsim::OutputSink* next)
+      : t_start_(t_start), t_end_(t_end), line_(shown), next_(next) {}
+
+  void record(double t, std::span<const double> values) override {
+    if (next_ != nullptr) next_->record(t, values);
+    line_.draw([&] {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+      const double done = std::clamp((t - t_start_) / (t_end_ - t_start_), 0.0, 1.0);
+      const std::string rate =
+          done > 0.0 && wall > 0.0 ? fmt::format(", {:.3g}x real time", (t - t_start_) / wall) : "";
+      const std::string left =
+          done > 0.0 ? fmt::format(", {:.0f} s left", wall * (1.0 - done) / done) : "";
+      return fmt::format("t = {:.4g} / {:g} s ({:.0f} %){}{}", t, t_end_, 100.0 * done, rate, left);
+    });
+  }
+
+  // Before anything else goes to stderr, and at the end.
+  void clear() { line_.clear(); }
+
+ private:
+  double t_start_, t_end_;
+  StatusLine line_;
+  hpsim::OutputSink* next_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+// `hpsim batch`: the cases' progress on a StatusLine, the lines about single cases above it.
+int command_batch(hpsim::BatchOptions options) {
+  StatusLine line(StatusLine::wanted(options.quiet));
+  options.on_message = [&line](const std::string& message) { line.print(message); };
+  options.on_progress = [&line](const hpsim::BatchProgress& progress) {
+    // All done: what follows on stdout is the summary's line.
+    if (progress.done == progress.total) return line.clear();
+    line.draw([&] {
+      const int width = 30;
+      const auto filled =
+          static_cast<int>(width * progress.done / std::max<std::size_t>(progress.total, 1));
+      const std::string left = time_left(progress.eta);
+      return fmt::format("{}[{}{}] {}/{} cases done, {} failed{}",
+                         progress.rank > 0 ? fmt::format("rank {}: ", progress.rank) : "",
+                         std::string(filled, '#'), std::string(width - filled, '.'), progress.done,
+                         progress.total, progress.failed, left.empty() ? "" : ", ETA " + left);
+    });
+  };
+  const int status = hpsim::run_batch(options);
+  line.clear();
+  return status;
+}
 
 // Prints, as they come, the warnings of a run: physical ranges left (on_violation: warn).
 class WarningPrinter final : public hpsim::RunMonitor {
@@ -217,8 +278,8 @@ int command_run(const std::string& model_path, std::string output_path, const Lo
   hpsim::check_metrics_window(from, model.settings.t_end, "--metrics-from");
   hpsim::CsvRecorder recorder(output_path, model.outputs);
   hpsim::MetricsRecorder statistics(model.outputs.size(), from, &recorder);
-  ProgressLine progress(model.settings.t_start, model.settings.t_end,
-                        !quiet && ::isatty(STDERR_FILENO) != 0, &statistics);
+  ProgressLine progress(model.settings.t_start, model.settings.t_end, StatusLine::wanted(quiet),
+                        &statistics);
   WarningPrinter printer(&progress);
   const hpsim::SolverStatistics stats = hpsim::simulate(system, model.settings, progress, &printer);
   progress.clear();
@@ -802,6 +863,9 @@ int main(int argc, char** argv) {
                   "keep the cases whose results are complete (an interrupted batch goes on)");
   std::string batch_max_wall;
   batch->add_option("--max-wall", batch_max_wall, "wall-time limit per case, e.g. '10 min'");
+  batch->add_flag("-q,--quiet", batch_options.quiet,
+                  "no progress line and no line per case on success (failures still go to "
+                  "stderr)");
   add_plugin_option(batch);
 
   std::string merge_study, merge_output;
@@ -908,7 +972,7 @@ int main(int argc, char** argv) {
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
       if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
-      return hpsim::run_batch(batch_options);
+      return command_batch(batch_options);
     }
     if (linearize->parsed())
       return command_linearize(model_path, make_options(settings, ""), linearize_options);

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -36,48 +38,75 @@ bool launched_by_mpi() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
 }
 
-// Cases done, failed and the time left, on one terminal line or as plain lines.
+// Cases done and failed, reported to the options' callbacks (a few times a second and after
+// each case), and the lines about single cases. One lock serializes both callbacks.
 class Progress {
  public:
-  Progress(std::size_t total, int rank) : total_(total), rank_(rank), terminal_(::isatty(2) != 0) {}
+  Progress(const BatchOptions& options, std::size_t total, int rank)
+      : options_(options),
+        total_(total),
+        rank_(rank),
+        // Off a terminal nothing redraws a line: each finished case gets one of its own.
+        case_lines_(!options.quiet && ::isatty(STDERR_FILENO) == 0) {}
 
-  void finished(const std::string& name, bool ok, const std::string& error, double seconds) {
+  void finished(const std::string& name, bool ok, bool kept, const std::string& error,
+                double seconds) {
     std::lock_guard lock(mutex_);
     ++done_;
     failed_ += ok ? 0 : 1;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
-    const std::string prefix = rank_ > 0 ? fmt::format("rank {}: ", rank_) : "";
+    ran_ += kept ? 0 : 1;
+    const BatchProgress now = snapshot();
     if (!ok) {
-      if (terminal_) std::cerr << "\r\033[K";
-      std::cerr << fmt::format("{}case {} failed: {}\n", prefix, name, error);
+      say(fmt::format("case {} failed: {}", name, error));
+    } else if (case_lines_) {
+      say(fmt::format("case {}/{} done: {} ({:.2f} s), {} failed, ETA {}", done_, total_, name,
+                      seconds, failed_,
+                      std::isnan(now.eta) ? std::string("?") : fmt::format("{:.0f} s", now.eta)));
     }
-    if (terminal_) {
-      const int width = 30;
-      const int filled = static_cast<int>(width * done_ / std::max<std::size_t>(total_, 1));
-      std::cerr << fmt::format("\r{}[{}{}] {}/{} done, {} failed, ETA {:.0f} s", prefix,
-                               std::string(filled, '#'), std::string(width - filled, '.'), done_,
-                               total_, failed_, eta);
-      if (done_ == total_) std::cerr << "\n";
-    } else if (ok) {
-      std::cerr << fmt::format("{}case {}/{} done: {} ({:.2f} s), {} failed, ETA {:.0f} s\n",
-                               prefix, done_, total_, name, seconds, failed_, eta);
-    }
+    if (options_.on_progress) options_.on_progress(now);
   }
-  // A line of its own, above the progress bar.
+  // A line of its own about a case.
   void note(const std::string& text) {
     std::lock_guard lock(mutex_);
-    if (terminal_) std::cerr << "\r\033[K";
-    std::cerr << (rank_ > 0 ? fmt::format("rank {}: ", rank_) : "") << text << "\n";
+    say(text);
+  }
+  // The counts as they are, to the progress callback.
+  void report() {
+    std::lock_guard lock(mutex_);
+    if (options_.on_progress) options_.on_progress(snapshot());
   }
   std::size_t failed() const { return failed_; }
 
  private:
   using Clock = std::chrono::steady_clock;
+
+  BatchProgress snapshot() const {
+    BatchProgress progress;
+    progress.done = done_;
+    progress.failed = failed_;
+    progress.total = total_;
+    progress.rank = rank_;
+    progress.elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (ran_ > 0) {
+      progress.eta =
+          progress.elapsed / static_cast<double>(ran_) * static_cast<double>(total_ - done_);
+    }
+    return progress;
+  }
+  void say(const std::string& text) const {
+    const std::string line = (rank_ > 0 ? fmt::format("rank {}: ", rank_) : "") + text;
+    if (options_.on_message) {
+      options_.on_message(line);
+    } else {
+      std::cerr << line << "\n";
+    }
+  }
+
+  const BatchOptions& options_;
   std::mutex mutex_;
-  std::size_t total_, done_ = 0, failed_ = 0;
+  std::size_t total_, done_ = 0, failed_ = 0, ran_ = 0;
   int rank_;
-  bool terminal_;
+  bool case_lines_;
   Clock::time_point start_ = Clock::now();
 };
 
@@ -92,7 +121,7 @@ void process_case(const Study& study, const StudyCase& study_case, const std::st
     const std::optional<CaseResult> previous = read_case(study, study_case, directory);
     if (previous && previous->ok) {
       ++resumed;
-      progress.finished(study_case.name, true, "", 0.0);
+      progress.finished(study_case.name, true, true, "", 0.0);
       return;
     }
     if (previous && previous->damaged) {
@@ -106,7 +135,7 @@ void process_case(const Study& study, const StudyCase& study_case, const std::st
                               result.warnings.front(), study_case.name));
   }
   progress.finished(
-      study_case.name, result.ok, result.error,
+      study_case.name, result.ok, false, result.error,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
@@ -151,11 +180,14 @@ int run_batch(const BatchOptions& options) {
           ? options.jobs
           : (ranks.size > 1 ? 1
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  Progress progress(mine.size(), ranks.rank);
+  Progress progress(options, mine.size(), ranks.rank);
   std::atomic<std::size_t> next{0};
   std::atomic<int> resumed{0};
   std::exception_ptr interruption;
   std::mutex interruption_mutex;
+  std::mutex workers_mutex;
+  std::condition_variable workers_done;
+  std::size_t finished_workers = 0;
   auto worker = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
       try {
@@ -168,9 +200,12 @@ int run_batch(const BatchOptions& options) {
       } catch (const std::exception& error) {
         // Not the model's failure (a stale file that cannot be removed, no memory): still
         // this case's, and the others go on.
-        progress.finished(mine[i]->name, false, error.what(), 0.0);
+        progress.finished(mine[i]->name, false, false, error.what(), 0.0);
       }
     }
+    const std::lock_guard lock(workers_mutex);
+    ++finished_workers;
+    workers_done.notify_all();
   };
   std::vector<std::thread> threads;
   for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t) {
@@ -182,10 +217,23 @@ int run_batch(const BatchOptions& options) {
       break;
     }
   }
+  // This thread reports the progress a few times a second until the workers are done.
+  {
+    std::unique_lock lock(workers_mutex);
+    while (!workers_done.wait_for(lock, std::chrono::milliseconds(250),
+                                  [&] { return finished_workers == threads.size(); })) {
+      lock.unlock();
+      progress.report();
+      lock.lock();
+    }
+  }
   for (std::thread& thread : threads) thread.join();
+  progress.report();
   // Interrupted: the finished cases stay (`--resume` keeps them), no summary is written.
   if (interruption) std::rethrow_exception(interruption);
-  if (resumed > 0) std::cout << fmt::format("{} complete cases kept (--resume)\n", resumed.load());
+  if (resumed > 0 && !options.quiet) {
+    std::cout << fmt::format("{} complete cases kept (--resume)\n", resumed.load());
+  }
 
   long failed = static_cast<long>(progress.failed());
 #ifdef HPSIM_WITH_MPI
@@ -197,17 +245,20 @@ int run_batch(const BatchOptions& options) {
 #endif
   int status = failed == 0 ? 0 : 1;
   if (options.shard_count > 0) {
-    std::cout << fmt::format(
-        "shard {}/{}: {} cases in {}, {} failed; combine the shards with "
-        "`hpsim merge {} DIR...`\n",
-        options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
+    if (!options.quiet || failed > 0)
+      std::cout << fmt::format(
+          "shard {}/{}: {} cases in {}, {} failed; combine the shards with "
+          "`hpsim merge {} DIR...`\n",
+          options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
   } else if (ranks.rank == 0) {
     // Caught here: under MPI the other ranks wait for this one's status.
     try {
       remove_output_temporaries(directory);
       const int missing = write_summary(study, {directory}, directory);
-      std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",
-                               study.name, all.size(), missing, directory, directory);
+      if (!options.quiet || missing > 0) {
+        std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",
+                                 study.name, all.size(), missing, directory, directory);
+      }
       status = missing == 0 ? 0 : 1;
     } catch (const InterruptedError& error) {
       std::cerr << "hpsim: " << error.what() << "; no summary was written\n";

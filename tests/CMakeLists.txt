@@ -80,3 +80,7 @@ endif()
 add_test(NAME Progress.ARunShowsItsProgressOnATerminalOnly
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_progress_line.py
                  $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})
+# The progress line of `hpsim batch`: a bar on a pseudo-terminal, a line per case elsewhere.
+add_test(NAME Progress.ABatchShowsItsProgressOnATerminalOnly
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_batch_progress.py
+                 $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})

@@ -8,35 +8,14 @@ summary; with -q, or when stderr is a pipe, there is none.
 Usage: tests/progress/test_progress_line.py HPSIM SOURCE_DIR
 """
 import os
-import pty
 import re
-import select
 import subprocess
 import sys
 import tempfile
 
+from terminal import under_terminal
+
 PROGRESS = re.compile(r"\r\x1b\[Khpsim: t = [0-9.e+-]+ / 20 s \(\d+ %\)")
-
-
-def under_terminal(arguments):
-    """Exit status and everything the program wrote to its (pseudo-)terminal."""
-    pid, terminal = pty.fork()
-    if pid == 0:
-        os.execv(arguments[0], arguments)
-    written = b""
-    while True:
-        ready, _, _ = select.select([terminal], [], [], 120)
-        if not ready:
-            break
-        try:
-            chunk = os.read(terminal, 65536)
-        except OSError:  # the program has closed the terminal
-            break
-        if not chunk:
-            break
-        written += chunk
-    _, status = os.waitpid(pid, 0)
-    return os.waitstatus_to_exitcode(status), written.decode(errors="replace")
 
 
 def main():
