@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -506,10 +507,67 @@ struct StudyHandle {
   hpsim::Study study;
 };
 
+// The Python callables a batch reports to, called from its threads with the GIL taken
+// for the call. An exception in one stops the batch; run_batch_interruptibly() raises it.
+class BatchCallbacks {
+ public:
+  BatchCallbacks(std::optional<py::function> progress, std::optional<py::function> message)
+      : progress_(std::move(progress)), message_(std::move(message)) {}
+
+  void attach(hpsim::BatchOptions& options) {
+    if (progress_) {
+      options.on_progress = [this](const hpsim::BatchProgress& progress) {
+        call(*progress_, [&] {
+          py::dict state;
+          state["done"] = progress.done;
+          state["failed"] = progress.failed;
+          state["total"] = progress.total;
+          state["elapsed"] = progress.elapsed;
+          state["eta"] =
+              std::isnan(progress.eta) ? py::none() : py::object(py::float_(progress.eta));
+          return state;
+        });
+      };
+    }
+    if (message_) {
+      options.on_message = [this](const std::string& line) {
+        call(*message_, [&] { return py::str(line); });
+      };
+    }
+  }
+
+  // Raises the first exception a callable raised, if any (with the GIL held).
+  void raise_failure() {
+    if (!failure_) return;
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(failure_.ptr())), failure_.ptr());
+    throw py::error_already_set();
+  }
+  bool failed() const { return failed_; }
+
+ private:
+  template <class Argument>
+  void call(const py::function& function, Argument&& argument) {
+    py::gil_scoped_acquire gil;
+    if (failure_) return;
+    try {
+      function(argument());
+    } catch (py::error_already_set& error) {
+      failure_ = error.value();
+      failed_ = true;
+      hpsim::request_interruption(SIGINT);
+    }
+  }
+
+  std::optional<py::function> progress_, message_;
+  py::object failure_;  // touched with the GIL held only
+  std::atomic<bool> failed_{false};
+};
+
 // `hpsim batch` from Python: runs in a thread of its own while this one waits with the GIL
 // released, waking a few times a second to let Python see Ctrl-C, which stops the batch
 // as SIGINT stops `hpsim batch` (finished cases stay for resume=True).
-int run_batch_interruptibly(const hpsim::BatchOptions& options) {
+int run_batch_interruptibly(hpsim::BatchOptions options, BatchCallbacks& callbacks) {
+  callbacks.attach(options);
   std::exception_ptr failure;
   int status = 0;
   bool finished = false;
@@ -538,9 +596,13 @@ int run_batch_interruptibly(const hpsim::BatchOptions& options) {
       hpsim::request_interruption(SIGINT);
     }
   }
-  batch.join();
+  {
+    py::gil_scoped_release released;
+    batch.join();
+  }
+  if (interrupted || callbacks.failed()) hpsim::clear_interruption();
+  callbacks.raise_failure();
   if (interrupted) {
-    hpsim::clear_interruption();
     throw hpsim::InterruptedError(
         "interrupted (KeyboardInterrupt); the finished cases are kept (resume=True goes on)");
   }
@@ -840,16 +902,19 @@ of the model's outputs (default all); discrete: a zero-order-hold sample time.)"
       .def(
           "_run",
           [](const StudyHandle& s, const std::string& output, int jobs, bool resume, bool strict,
-             std::optional<QuantityArgument> max_wall) {
+             std::optional<QuantityArgument> max_wall, bool quiet,
+             std::optional<py::function> progress, std::optional<py::function> message) {
             hpsim::BatchOptions options;
             options.study = s.path;
             options.output_directory = output;
             options.jobs = jobs;
             options.resume = resume;
             options.strict = strict;
+            options.quiet = quiet;
             if (max_wall) options.max_wall = in_si(*max_wall, "s", "max_wall");
-            return run_batch_interruptibly(options);
+            BatchCallbacks callbacks(std::move(progress), std::move(message));
+            return run_batch_interruptibly(options, callbacks);
           },
           py::arg("output"), py::arg("jobs"), py::arg("resume"), py::arg("strict"),
-          py::arg("max_wall"));
+          py::arg("max_wall"), py::arg("quiet"), py::arg("progress"), py::arg("message"));
 }

@@ -226,7 +226,8 @@ class Study:
         """The metric names: the summary's columns."""
         return self._study.metrics
 
-    def run(self, jobs=0, output=None, *, resume=False, strict=False, max_wall=None):
+    def run(self, jobs=0, output=None, *, resume=False, strict=False, max_wall=None,
+            progress=None, messages=None, quiet=False):
         """Runs every case as ``hpsim batch`` does and returns the summary as a DataFrame.
 
         ``jobs``: cases at a time (0: all cores). ``output``: the results folder (default
@@ -234,12 +235,24 @@ class Study:
         ``summary.csv`` / ``summary.md``; the DataFrame is ``summary.csv``, with the
         folder in ``df.attrs["directory"]`` and the number of failed or missing cases in
         ``df.attrs["failed"]``. ``resume=True`` keeps the cases whose results are
-        complete. Ctrl-C stops the batch (KeyboardInterrupt); its finished cases stay.
+        complete; ``strict`` and ``max_wall`` are ``hpsim batch --strict`` and
+        ``--max-wall``.
+
+        ``progress(state)`` is called a few times a second, after each case and once at
+        the end, with ``state`` a dict of ``done``, ``failed``, ``total``, ``elapsed`` [s]
+        and ``eta`` [s] (None until a case has run). ``messages(line)`` gets each line
+        about a single case (a failure, a warning, a case done), which otherwise go to
+        stderr; ``quiet=True`` leaves out the lines about cases done and the closing line.
+        Both are called from the batch's threads, one call at a time; an exception in one
+        stops the batch and is raised here. Ctrl-C stops the batch (KeyboardInterrupt);
+        its finished cases stay.
         """
         import pandas
 
         directory = _os.fspath(output) if output is not None else self.name + "_results"
-        status = self._study._run(directory, jobs, resume, strict, max_wall)
+        status = self._study._run(
+            directory, jobs, resume, strict, max_wall, quiet, progress, messages
+        )
         summary_path = _os.path.join(directory, "summary.csv")
         if not _os.path.exists(summary_path):
             raise HpsimError("the study wrote no summary (status {})".format(status))

@@ -127,6 +127,8 @@ class Study:
         strict: bool = ...,
         max_wall: Optional[Quantity] = ...,
         progress: Optional[Callable[[Dict[str, Any]], None]] = ...,
+        messages: Optional[Callable[[str], None]] = ...,
+        quiet: bool = ...,
     ) -> pandas.DataFrame: ...
 
 def load(

@@ -292,7 +292,9 @@ def test_a_study_summary_equals_hpsim_batch(tmp_path):
     study = hpsim.Study(study_file)
     assert study.name == "short_table1" and len(study.cases) == 4
     assert study.metrics == ["sprung_acceleration", "suspension_travel", "sprung_acceleration_wk"]
-    summary = study.run(jobs=2, output=tmp_path / "python")
+    states, lines = [], []
+    summary = study.run(jobs=2, output=tmp_path / "python", progress=states.append,
+                        messages=lines.append)
     run_cli("batch", study_file, "-j", "2", "-o", tmp_path / "cli")
     ours = (tmp_path / "python" / "summary.csv").read_bytes()
     assert ours == (tmp_path / "cli" / "summary.csv").read_bytes()
@@ -300,6 +302,12 @@ def test_a_study_summary_equals_hpsim_batch(tmp_path):
         tmp_path / "cli" / "summary.md").read_bytes()
     pandas.testing.assert_frame_equal(summary, pandas.read_csv(tmp_path / "cli" / "summary.csv"))
     assert summary.attrs["failed"] == 0
+    # The progress goes up to every case done, once at the end at least.
+    assert states[-1]["done"] == states[-1]["total"] == 4 and states[-1]["failed"] == 0
+    assert all(a["done"] <= b["done"] for a, b in zip(states, states[1:]))
+    assert states[-1]["eta"] == 0 and states[-1]["elapsed"] > 0
+    # Off a terminal, a line per case done comes to `messages` instead of stderr.
+    assert len([line for line in lines if " done: " in line]) == 4, lines
     # Case by case, a study's case is a run of its model with its overrides.
     case = read_csv_columns(tmp_path / "python" / "cases" / "proposed__seed_2" / "result.csv")
     result = hpsim.load(QUARTER_CAR, set={"seed": 2}).run(t_end="0.4 s")
@@ -320,3 +328,33 @@ def test_help_explains_the_api():
     stub = pathlib.Path(hpsim.__file__).with_name("__init__.pyi").read_text()
     for name in hpsim.__all__:
         assert re.search(r"^(def|class) {}\b".format(name), stub, re.M), name
+
+
+def test_keyboard_interrupt_stops_a_study_and_keeps_no_summary(tmp_path):
+    study_file = tmp_path / "long.yaml"
+    study_file.write_text(
+        STUDY.format(models=SOURCE / "models").replace("t_end: 0.4 s", "t_end: 200 s"))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt, match="resume=True"):
+        hpsim.Study(study_file).run(jobs=2, output=tmp_path / "out")
+    assert time.perf_counter() - start < 3.0
+    assert not (tmp_path / "out" / "summary.csv").exists()
+    # The request is forgotten: the next run goes to its end.
+    assert len(hpsim.load(QUARTER_CAR).run(t_end="0.1 s")) == 101
+
+
+def test_an_exception_in_a_progress_callback_stops_the_study(tmp_path):
+    study_file = tmp_path / "study.yaml"
+    study_file.write_text(STUDY.format(models=SOURCE / "models"))
+    calls = []
+
+    def fail(state):
+        calls.append(state)
+        raise ValueError("stop here")
+
+    with pytest.raises(ValueError, match="stop here"):
+        hpsim.Study(study_file).run(jobs=1, output=tmp_path / "out", progress=fail, quiet=True)
+    assert len(calls) == 1 and not (tmp_path / "out" / "summary.csv").exists()
+    assert len(hpsim.load(QUARTER_CAR).run(t_end="0.1 s")) == 101
