@@ -110,7 +110,7 @@ double in_si(const QuantityArgument& argument, const std::string& unit, const st
   }
 }
 
-// `set=` values: text as the netlist writes it, or a number taken as SI (as `--set k_s=3`).
+// `set=` values: text as the netlist writes it, or a number as its text (`--set seed=3`).
 std::string netlist_text(const py::handle& value) {
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
@@ -200,7 +200,7 @@ struct Parameter {
   std::string name;  // as set= names it: "k_s", "damper.precharge", "body.mass"
   py::object value;  // SI float; int, bool, str or list for other kinds; None for a word
   std::string unit;  // SI unit; "" for text, words and dimensionless values
-  std::string text;  // as written (or given by set=)
+  std::string text;  // a netlist parameter's as written (or given by set=); else the value
   std::string description;
   std::string kind;   // "model" (a netlist parameter) or "component"
   py::object bounds;  // (lower, upper) in SI for a component's numeric parameter, else None
@@ -643,7 +643,9 @@ PYBIND11_MODULE(_hpsim, module) {
       .def_readonly("value", &Parameter::value,
                     "The value in SI (float), or an int, bool, str or list for other kinds.")
       .def_readonly("unit", &Parameter::unit, "The SI unit of value; '' when dimensionless.")
-      .def_readonly("text", &Parameter::text, "The value as written (or as set= gave it).")
+      .def_readonly("text", &Parameter::text,
+                    "A netlist parameter's value as written (or as set= gave it); a component "
+                    "parameter's value as text.")
       .def_readonly("description", &Parameter::description,
                     "A component parameter's description, or the comment on a netlist "
                     "parameter's line.")

@@ -35,7 +35,7 @@ precharges = numpy.linspace(3.5e6, 6.3e6, 8)  # Pa
 
 
 def run(value):
-    result = model.run(t_end=t_end, set={"damper.precharge": "{!r} Pa".format(value)})
+    result = model.run(t_end=t_end, set={"damper.precharge": "{!r} Pa".format(float(value))})
     return result.metrics(["rms:sprung_acc", "rms:susp_travel"])
 
 

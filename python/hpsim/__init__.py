@@ -50,7 +50,8 @@ def load(path, set=None, *, t_end=None, output_interval=None, max_wall=None, str
     ``set`` maps parameter names to values, exactly as ``hpsim run --set NAME=VALUE``:
     a model parameter (``"k_s"``), a subsystem instance's (``"damper.precharge"``) or a
     component's (``"body.mass"``); a value is netlist text (``"300 kN/m"``) or a number,
-    taken as SI. ``t_end``, ``output_interval`` and ``max_wall`` (seconds, or text with a
+    given as its text: SI for a component parameter, while a netlist parameter that
+    components read with a unit needs one (``"5e6 Pa"``), as with ``--set``. ``t_end``, ``output_interval`` and ``max_wall`` (seconds, or text with a
     unit) override the netlist's ``simulation:`` settings for every run; ``strict=True``
     stops a run when a variable leaves its physical range. Plugins the netlist names under
     ``plugins:`` are loaded. Raises NetlistError (file, line, column) for any error.
