@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -9,6 +10,7 @@
 
 #include "framework/core/component.hpp"
 #include "framework/core/registry.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 
@@ -142,10 +144,21 @@ struct SubsystemInstance {
   std::string name;  // qualified: "front_left.damper"
   std::string file;
   SourceLocation location;  // its entry in the instantiating file
-  // Each parameter as the instance resolved it: "2.5e+06 Pa", "C" (a word).
-  std::vector<std::pair<std::string, std::string>> parameters;
+  // Its parameters: Model::parameters[first_parameter, first_parameter + parameter_count).
+  std::size_t first_parameter = 0;
+  std::size_t parameter_count = 0;
   // Each port and the component ports it stands for.
   std::vector<std::pair<std::string, std::vector<PortRef>>> ports;
+};
+
+// A parameter of the netlist (its `parameters:` and `include_parameters:` files) or of a
+// subsystem instance's file, under the name `--set` replaces it by.
+struct ModelParameter {
+  std::string name;               // qualified: "k_s", "damper.precharge"
+  std::string text;               // as written, or as --set or the instance gave it
+  std::optional<Quantity> value;  // SI; empty for a word ("filtered_noise")
+  std::string comment;            // what the file says of it on its line ("sprung mass")
+  SourceLocation location;        // where its value comes from
 };
 
 struct Model {
@@ -158,6 +171,8 @@ struct Model {
   SimulationSettings settings;
   Trim trim;
   std::vector<SubsystemInstance> subsystems;  // in load order, outer before inner
+  // In load order: the top level's first, then each subsystem instance's.
+  std::vector<ModelParameter> parameters;
 
   // Index of the component called `name`, or -1.
   int find_component(const std::string& name) const;

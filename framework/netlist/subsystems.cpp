@@ -83,11 +83,15 @@ void Loader::load_subsystem(const YAML::Node& root,
   parameters_.evaluate_all();
   record_parameter_lookups();
   const std::size_t record = context_.model.subsystems.size();
+  const std::size_t first_parameter = context_.model.parameters.size();
+  record_model_parameters();
   context_.model.subsystems.push_back(
-      SubsystemInstance{prefix_.substr(0, prefix_.size() - 1), file_, instance, {}, {}});
-  for (const std::string& name : parameters_.names()) {
-    context_.model.subsystems[record].parameters.emplace_back(name, parameter_text(name));
-  }
+      SubsystemInstance{prefix_.substr(0, prefix_.size() - 1),
+                        file_,
+                        instance,
+                        first_parameter,
+                        context_.model.parameters.size() - first_parameter,
+                        {}});
   if (!root["components"]) fail(root, "the subsystem has no 'components:' section");
   load_components(root["components"], context_.model);
   load_connections(root["connections"], context_.model);
@@ -105,15 +109,6 @@ void Loader::load_subsystem(const YAML::Node& root,
     }
   }
   load_trim(root["trim"], context_.model);
-}
-
-std::string Loader::parameter_text(const std::string& name) {
-  if (const std::optional<std::string> word = parameters_.word(name)) return *word;
-  const std::optional<Quantity> value = parameters_.get(name);
-  if (!value) return "(unset)";
-  const std::string unit = value->dimension.name();
-  return unit.empty() || unit == "1" ? fmt::format("{:.6g}", value->value)
-                                     : fmt::format("{:.6g} {}", value->value, unit);
 }
 
 void Loader::load_ports(const YAML::Node& node) {
