@@ -463,6 +463,15 @@ int input_net(const hpsim::Model& model, const hpsim::System& system,
   return system.output_unknown(net);
 }
 
+// "heave [mm], p [bar]": the names a state-space model's rows and columns are in.
+std::string with_units(const std::vector<std::string>& names,
+                       const std::vector<std::string>& units) {
+  std::vector<std::string> shown;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    shown.push_back(i < units.size() ? fmt::format("{} [{}]", names[i], units[i]) : names[i]);
+  return fmt::format("{}", fmt::join(shown, ", "));
+}
+
 void print_matrix(const char* name, const Eigen::MatrixXd& matrix) {
   std::cout << fmt::format("{} ({} x {}):\n", name, matrix.rows(), matrix.cols());
   for (Eigen::Index i = 0; i < matrix.rows(); ++i) {
@@ -536,8 +545,8 @@ int command_linearize(const std::string& model_path, const LoadOptions& load_opt
   }
   std::cout << fmt::format("\n{} state-space model: {} states, {} inputs ({}), {} outputs ({})\n",
                            linear.discrete ? "discrete" : "continuous", linear.num_states(),
-                           linear.num_inputs(), fmt::join(linear.inputs, ", "),
-                           linear.num_outputs(), fmt::join(linear.outputs, ", "));
+                           linear.num_inputs(), with_units(linear.inputs, linear.input_units),
+                           linear.num_outputs(), with_units(linear.outputs, linear.output_units));
   if (linear.num_states() <= 12) {
     print_matrix("A", linear.A);
     print_matrix("B", linear.B);

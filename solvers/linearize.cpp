@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
@@ -210,29 +211,48 @@ StateSpaceModel linear_state_space(System& system, double t, const std::vector<d
   model.C.resize(static_cast<Eigen::Index>(outputs.size()), nx);
   model.D.resize(static_cast<Eigen::Index>(outputs.size()), nu);
   for (int k : states) model.states.push_back(system.variable_name(k));
-  for (int net : input_nets) model.inputs.push_back(system.variable_name(net));
+  for (int net : input_nets) {
+    model.inputs.push_back(system.variable_name(net));
+    model.input_units.push_back(system.variable_unit(net));
+  }
   std::vector<double> y_probe = y, yp_probe = yp;
-  for (std::size_t o = 0; o < outputs.size(); ++o) {
-    model.outputs.push_back(outputs[o].name);
-    Eigen::RowVectorXd gain;
-    if (const int unknown = system.output_unknown(outputs[o]); unknown >= 0) {
-      gain = value_map.row(unknown);
-    } else {
-      gain = Eigen::RowVectorXd::Zero(nx + nu);
-      for (int k = 0; k < n; ++k) {
-        const double step = 1e-6 * std::max(std::fabs(y[k]), system.nominal()[k]);
-        for (auto* probe : {&y_probe, &yp_probe}) {
-          const double saved = (*probe)[k];
-          (*probe)[k] = saved + step;
-          const double above = system.output_value(outputs[o], t, y_probe.data(), yp_probe.data());
-          (*probe)[k] = saved - step;
-          const double below = system.output_value(outputs[o], t, y_probe.data(), yp_probe.data());
-          (*probe)[k] = saved;
-          const double slope = (above - below) / (2.0 * step);
-          if (slope != 0.0) gain += slope * (probe == &y_probe ? value_map : rate_map).row(k);
-        }
+  // d item / d [x; u]: a state's or an algebraic unknown's row; an observable's by central
+  // differences; an expression's by the chain rule over its items.
+  std::function<Eigen::RowVectorXd(const Output&)> item_gain = [&](const Output& item) {
+    if (const int unknown = system.output_unknown(item); unknown >= 0) {
+      return Eigen::RowVectorXd(value_map.row(unknown));
+    }
+    Eigen::RowVectorXd gain = Eigen::RowVectorXd::Zero(nx + nu);
+    if (item.source == OutputSource::kExpression) {
+      std::vector<double> values;
+      for (const Output& operand : item.operands)
+        values.push_back(system.output_value(operand, t, y.data(), yp.data()));
+      const std::vector<double> slopes = item.expression->gradient(values);
+      for (std::size_t k = 0; k < slopes.size(); ++k) {
+        if (slopes[k] != 0.0) gain += slopes[k] * item_gain(item.operands[k]);
+      }
+      return gain;
+    }
+    for (int k = 0; k < n; ++k) {
+      const double step = 1e-6 * std::max(std::fabs(y[k]), system.nominal()[k]);
+      for (auto* probe : {&y_probe, &yp_probe}) {
+        const double saved = (*probe)[k];
+        (*probe)[k] = saved + step;
+        const double above = system.output_value(item, t, y_probe.data(), yp_probe.data());
+        (*probe)[k] = saved - step;
+        const double below = system.output_value(item, t, y_probe.data(), yp_probe.data());
+        (*probe)[k] = saved;
+        const double slope = (above - below) / (2.0 * step);
+        if (slope != 0.0) gain += slope * (probe == &y_probe ? value_map : rate_map).row(k);
       }
     }
+    return gain;
+  };
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    model.outputs.push_back(outputs[o].name);
+    model.output_units.push_back(outputs[o].unit);
+    // Rows in the unit the output is recorded in: per unit of `unit`, not per SI unit.
+    const Eigen::RowVectorXd gain = item_gain(outputs[o]) / outputs[o].scale;
     // A block of an empty matrix is undefined in Eigen: no states or no inputs, no row.
     if (nx > 0) model.C.row(static_cast<Eigen::Index>(o)) = gain.head(nx);
     if (nu > 0) model.D.row(static_cast<Eigen::Index>(o)) = gain.tail(nu);

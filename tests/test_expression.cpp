@@ -158,7 +158,7 @@ TEST(Expression, Functions) {
 
 TEST(Expression, DimensionErrors) {
   expect_error("1 m + 1 s", "cannot add s to m", 4);
-  expect_error("2 bar - 1 m", "cannot subtract m from kg*m^-1*s^-2", 6);
+  expect_error("2 bar - 1 m", "cannot subtract m from Pa", 6);
   expect_error("sqrt(1 m^3)", "sqrt of m^3", 0);
   expect_error("exp(1 m)", "dimensionless argument, not m", 0);
   expect_error("min(1 m, 1 s)", "different dimensions m and s", 0);
@@ -262,6 +262,73 @@ TEST(Expression, UnitAfterParenthesesAppliesToTheGroup) {
   EXPECT_EQ(area.dimension, parse_unit("m^2").dimension);
   // A constant or a call after the parenthesis is not a unit: "(2) pi" lacks an operator.
   EXPECT_THROW(evaluate_expression("(2) pi", nullptr), ExpressionError);
+}
+
+// Items of an item expression: a.x in m, b.v in m/s, c.p in Pa; how often each was asked.
+struct Items {
+  std::map<std::string, int, std::less<>> asked;
+  ItemExpression compile(std::string_view text) {
+    return ItemExpression(text, ParameterResolver{}, [this](std::string_view name, std::size_t) {
+      ++asked[std::string(name)];
+      if (name == "a.x") return parse_unit("m").dimension;
+      if (name == "b.v") return parse_unit("m/s").dimension;
+      if (name == "c.p") return parse_unit("Pa").dimension;
+      throw std::invalid_argument("no item " + std::string(name));
+    });
+  }
+};
+
+TEST(ItemExpression, EvaluatesAndDifferentiatesOverItsItems) {
+  Items items;
+  const ItemExpression travel = items.compile("1000 * (a.x - 2 mm) + a.x * abs(b.v) * 1 s/m");
+  EXPECT_EQ(travel.items(), (std::vector<std::string>{"a.x", "b.v"}));
+  EXPECT_EQ(items.asked["a.x"], 1);  // once, though named twice
+  EXPECT_EQ(travel.dimension(), parse_unit("m").dimension);
+  const std::vector<double> at{0.03, -2.0};
+  EXPECT_DOUBLE_EQ(travel.evaluate(at), 1000 * (0.03 - 0.002) + 0.03 * 2.0);
+  const std::vector<double> slopes = travel.gradient(at);
+  EXPECT_DOUBLE_EQ(slopes[0], 1000 + 2.0);
+  EXPECT_DOUBLE_EQ(slopes[1], -0.03);  // d|v|/dv = -1 for v < 0
+
+  const ItemExpression speed = items.compile("sqrt(a.x^2 / (1 s)^2 + b.v^2) - max(b.v, 0 m/s)");
+  EXPECT_EQ(speed.dimension(), parse_unit("m/s").dimension);
+  const std::vector<double> point{3.0, 4.0};
+  EXPECT_DOUBLE_EQ(speed.evaluate(point), 5.0 - 4.0);
+  EXPECT_DOUBLE_EQ(speed.gradient(point)[0], 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(speed.gradient(point)[1], 4.0 / 5.0 - 1.0);
+
+  // A dimensionless base may take an exponent that depends on items.
+  const ItemExpression growth = items.compile("exp(b.v / (1 m/s))^(a.x / 1 m)");
+  EXPECT_DOUBLE_EQ(growth.evaluate({2.0, 0.5}), std::exp(1.0));
+  EXPECT_NEAR(growth.gradient({2.0, 0.5})[0], 0.5 * std::exp(1.0), 1e-15);
+}
+
+TEST(ItemExpression, EvaluationIsPlainArithmeticButCompilationChecks) {
+  Items items;
+  // At run time a value may pass a singularity: recorded as it is, not an error.
+  const ItemExpression ratio = items.compile("c.p / (a.x * 1 Pa/m)");
+  EXPECT_TRUE(std::isinf(ratio.evaluate({1e5, 0.0})));
+  EXPECT_TRUE(std::isnan(items.compile("sqrt(c.p / 1 Pa)").evaluate({-1.0})));
+  // What holds no item is checked when compiled, as a parameter's value is.
+  const auto message = [&](std::string_view text) {
+    try {
+      items.compile(text);
+    } catch (const ExpressionError& error) {
+      return std::to_string(error.column()) + ": " + error.what();
+    }
+    return std::string("compiled");
+  };
+  EXPECT_EQ(message("a.x + 1 / 0 * 1 m"), "8: division by zero: 1 / 0");
+  EXPECT_EQ(message("c.p - a.x"), "4: cannot subtract m from Pa");
+  EXPECT_EQ(message("a.x^b.v"), "3: exponent must be dimensionless, not m/s");
+  EXPECT_EQ(message("a.x^(b.v / (1 m/s))"),
+            "3: exponent of a quantity with dimension m must be a number, not depend on an item");
+  EXPECT_EQ(message("min(a.x, c.p)"), "0: arguments of 'min' have different dimensions m and Pa");
+  EXPECT_EQ(message("sin(a.x)"), "0: function 'sin' needs a dimensionless argument, not m");
+  EXPECT_EQ(message("3 a.x"), "2: missing operator before 'a.x'");
+  EXPECT_THROW(items.compile("a.x + d.q"), std::invalid_argument);  // the resolver's own error
+  // In a parameter's value a dotted name is no item.
+  expect_error("2 * body.z", "unknown unit 'body.z'", 4);
 }
 
 }  // namespace

@@ -12,7 +12,8 @@ class FlowSource final : public ComponentBase<FlowSource> {
   explicit FlowSource(Builder& b) {
     flow_ = b.real("flow", "m^3/s", std::nullopt, Bounds::any(), "delivered flow");
     port_ = b.port("a", Domain::kHydraulic, "delivery port");
-    setpoint_ = b.signal_input("q_set", "flow set-point [m^3/s]", true);
+    setpoint_ = b.signal_input("q_set", "flow set-point", true);
+    b.signal_unit(setpoint_, "m^3/s");
     delivered_ = b.observable("flow", "m^3/s", "delivered flow");
     pressure_ = b.observable("p", "Pa", "delivery pressure");
   }

@@ -25,11 +25,11 @@ class PressureSource : public ComponentBase<PressureSource> {
       : pressure_(b.real("pressure", "Pa", default_pressure, Bounds::positive(),
                          "imposed pressure (absolute)")),
         port_(b.port("a", Domain::kHydraulic, "fluid connection")),
-        setpoint_(with_setpoint ? b.signal_input("p_set", "pressure set-point [Pa]", true)
-                                : PortId{}),
+        setpoint_(with_setpoint ? b.signal_input("p_set", "pressure set-point", true) : PortId{}),
         supplied_(b.algebraic("q", "m^3/s", 0.0, 1e-4, "flow delivered into the net")),
         flow_(b.observable("flow", "m^3/s", "flow delivered into the net")) {
     b.imposes_across(port_);
+    if (with_setpoint) b.signal_unit(setpoint_, "Pa");
     b.across_start(port_, pressure_);
   }
 

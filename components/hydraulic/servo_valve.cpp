@@ -38,6 +38,7 @@ class ServoValve final : public ComponentBase<ServoValve> {
     a_ = b.port("A", Domain::kHydraulic, "work port A");
     b_ = b.port("B", Domain::kHydraulic, "work port B");
     command_ = b.signal_input("u", "normalized command in [-1, 1]");
+    b.signal_unit(command_, "1");
     position_ = b.differential("x", "1", 0.0, 1.0, "spool position, fraction of full stroke");
     speed_ = b.differential("x_rate", "1/s", 0.0, natural_frequency_, "spool velocity");
     // The spool model has no end stops: an overshoot past the stroke (a lightly damped

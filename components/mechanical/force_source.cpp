@@ -16,7 +16,8 @@ class EffortSource final : public ComponentBase<EffortSource<Axis>> {
 
   explicit EffortSource(Builder& b) {
     port_ = b.port("p", Axis::kDomain, "flange the effort acts on");
-    input_ = b.signal_input("u", std::string(Axis::kEffort) + " [" + Axis::kEffortUnit + "]");
+    input_ = b.signal_input("u", Axis::kEffort);
+    b.signal_unit(input_, Axis::kEffortUnit);
     effort_ = b.observable(Axis::kEffort, Axis::kEffortUnit, "applied effort");
   }
 

@@ -5,14 +5,35 @@
 
 namespace hpsim {
 
+namespace {
+
+// A source's `unit`: what its values are in, and so what its output carries. Without one the
+// values are plain numbers and the signal has no unit (it feeds any input unchecked).
+std::string source_unit(Builder& b) {
+  return b.unit_name("unit",
+                     "unit of the values and of y (m, mm, bar, N*m, ...), a plain number read in "
+                     "it; none: plain numbers, and y feeds any input");
+}
+
+// Declares the output `y` in `unit`.
+PortId source_output(Builder& b, const std::string& unit) {
+  const PortId output = b.signal_output("y", "output");
+  b.signal_unit(output, unit);
+  return output;
+}
+
+}  // namespace
+
 // Constant signal; equation in kDescription (hpsim describe signal.constant).
 class ConstantSignal final : public ComponentBase<ConstantSignal> {
  public:
   static constexpr const char* kDescription = "Constant signal.\n  y = value";
 
   explicit ConstantSignal(Builder& b) {
-    value_ = b.real("value", "1", std::nullopt, Bounds::any(), "output value (SI)");
-    output_ = b.signal_output("y", "output");
+    const std::string unit = source_unit(b);
+    value_ =
+        b.real("value", unit.empty() ? "1" : unit, std::nullopt, Bounds::any(), "output value");
+    output_ = source_output(b, unit);
   }
 
   template <class S>
@@ -35,9 +56,11 @@ class WaveformSignal : public ComponentBase<WaveformSignal> {
   double next_time_event(double t) const override { return waveform_->next_discontinuity(t); }
 
  protected:
-  WaveformSignal(Builder& b, Waveform::Kind kind)
-      : waveform_(std::make_unique<Waveform>(b, kind, "1", false)),
-        output_(b.signal_output("y", "output")) {}
+  WaveformSignal(Builder& b, Waveform::Kind kind) {
+    const std::string unit = source_unit(b);
+    waveform_ = std::make_unique<Waveform>(b, kind, unit.empty() ? "1" : unit, false);
+    output_ = source_output(b, unit);
+  }
 
  private:
   std::unique_ptr<Waveform> waveform_;

@@ -50,8 +50,10 @@ class Road final : public ComponentBase<Road> {
         b.real("delay", "s", 0.0, Bounds::non_negative(), "time delay (axle distance / speed)");
     const auto seed =
         static_cast<std::uint64_t>(b.integer("seed", 1, Bounds::non_negative(), "random seed"));
-    output_ = b.signal_output("y", "road height [m]");
-    rate_output_ = b.signal_output("dy", "road vertical velocity dy/dt [m/s]");
+    output_ = b.signal_output("y", "road height");
+    rate_output_ = b.signal_output("dy", "road vertical velocity dy/dt");
+    b.signal_unit(output_, "m");
+    b.signal_unit(rate_output_, "m/s");
     const bool coherent = b.choice("coherence", {"none", "isotropic"}, "none",
                                    "two-track coherence with the partner track (iso8608, "
                                    "filtered_noise)") == "isotropic";

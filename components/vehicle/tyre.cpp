@@ -37,7 +37,8 @@ class Tyre final : public ContactComponent<Tyre> {
     longitudinal_ = b.port("x", Domain::kTranslational, "hub, along the body's x axis");
     lateral_ = b.port("y", Domain::kTranslational, "hub, along the body's y axis");
     spin_ = b.port("spin", Domain::kRotational, "wheel rotation");
-    steer_ = b.signal_input("steer", "steer angle [rad]", true);
+    steer_ = b.signal_input("steer", "steer angle", true);
+    b.signal_unit(steer_, "rad");
     force_x_ = b.observable("fx", "N", "longitudinal force on the body (body axes)");
     force_y_ = b.observable("fy", "N", "lateral force on the body (body axes)");
     load_ = contact_.declare_load(b);

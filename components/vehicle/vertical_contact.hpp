@@ -36,12 +36,14 @@ class VerticalContact {
                                    "velocity the damping acts on: relative (v_hub - z_road', "
                                    "paper Eq. 19) or hub (v_hub)") == "relative";
     hub_ = b.port("hub", Domain::kTranslational, "wheel hub (vertical)");
-    road_ = b.signal_input("road", "road height under the tyre [m]");
+    road_ = b.signal_input("road", "road height under the tyre");
     // Without damping the relative law has no use for the road's rate either.
     reads_road_rate_ = relative && damping_ > 0.0;
-    road_rate_ = b.signal_input("road_rate", "road height rate z_road' [m/s] (damping_on relative)",
+    road_rate_ = b.signal_input("road_rate", "road height rate z_road' (damping_on relative)",
                                 !reads_road_rate_);
     if (!reads_road_rate_) b.unread_input(road_rate_);
+    b.signal_unit(road_, "m");
+    b.signal_unit(road_rate_, "m/s");
     hub_position_ = b.differential("x_hub", "m", 0.0, 0.01, "hub position");
     static_compression_ = b.differential("d0", "m", d0, 0.01, "static compression");
     b.free_at_rest(static_compression_);

@@ -34,9 +34,31 @@ System::System(const Model& model) : model_(model) {
   }
   zero_crossing_signal_drivers_ = signal_drivers_upstream_of(switching);
   observed = observed_components_;
-  for (int unknown : output_unknown_) {
+  const auto observe = [&](const Output& item) {
+    if (item.source == OutputSource::kObservable) {
+      observed.push_back(item.component);
+      return;
+    }
+    const int unknown = output_unknown(item);
     if (unknown >= 0 && unknown < num_nets() && nets_[unknown].driver >= 0)
       observed.push_back(nets_[unknown].driver);
+  };
+  for (const Output& output : model_.outputs) {
+    if (output.source != OutputSource::kExpression) observe(output);
+  }
+  // An expression's items, through the expressions among them (a subsystem's output).
+  std::vector<const Output*> pending;
+  for (int o : expression_outputs_) pending.push_back(&model_.outputs[o]);
+  while (!pending.empty()) {
+    const Output* expression = pending.back();
+    pending.pop_back();
+    for (const Output& item : expression->operands) {
+      if (item.source == OutputSource::kExpression) {
+        pending.push_back(&item);
+      } else {
+        observe(item);
+      }
+    }
   }
   output_signal_drivers_ = signal_drivers_upstream_of(observed);
   std::vector<int> everyone(slots_.size());
@@ -405,7 +427,15 @@ std::string System::variable_name(int index) const {
 
 std::string System::variable_unit(int index) const {
   const int slot_index = variable_slot_.at(index);
-  if (slot_index < 0) return std::string(domain_info(nets_[index].domain).across_unit);
+  if (slot_index < 0) {
+    // A signal net carries its driver's unit.
+    for (const PortRef& ref : nets_[index].ports) {
+      const PortSpec& port =
+          model_.components[ref.component].component->declaration().ports[ref.port];
+      if (port.direction == PortDirection::kOutput) return port.across_unit();
+    }
+    return std::string(domain_info(nets_[index].domain).across_unit);
+  }
   const Slot& slot = slots_[slot_index];
   const int local = index - slot.global_var[slot.layout.num_port_vars];
   return slot.component->declaration().variables[local].unit;
@@ -511,6 +541,10 @@ void System::build_slots() {
   output_unknown_.assign(model_.outputs.size(), -1);
   for (std::size_t o = 0; o < model_.outputs.size(); ++o) {
     const Output& output = model_.outputs[o];
+    if (output.source == OutputSource::kExpression) {
+      expression_outputs_.push_back(static_cast<int>(o));
+      continue;
+    }
     const Slot& slot = slots_[output.component];
     if (output.source == OutputSource::kObservable) {
       if (outputs_by_component_[output.component].empty()) {

@@ -181,10 +181,10 @@ class System {
   // control: a road height between two steps of a wheel in free flight can be far off
   // while every step point is exact. Both therefore read the signals they depend on
   // re-evaluated from their drivers (in signal-flow order) at that state.
-  // The value of one output (or observed input) at (t, y, y').
+  // The value of one output (or observed input) at (t, y, y'), in SI.
   double output_value(const Output& source, double t, const double* y, const double* yp);
-  // The unknown behind an across or variable output; -1 for an observable (or an
-  // unconnected optional input).
+  // The unknown behind an across or variable output; -1 for an observable, an expression
+  // (or an unconnected optional input).
   int output_unknown(const Output& source) const;
 
  private:
@@ -293,6 +293,7 @@ class System {
   std::vector<std::vector<int>> outputs_by_component_;
   std::vector<int> observed_components_;  // components with observable outputs
   std::vector<int> output_unknown_;       // unknown of each across/variable output, or -1
+  std::vector<int> expression_outputs_;   // outputs that are expressions over items
   std::vector<int> timed_components_;     // components that declared time events
   std::optional<NonFiniteResidual> first_non_finite_;
   std::vector<int> zero_crossing_owner_;  // component of each zero crossing

@@ -331,13 +331,15 @@ void System::run_samples(const std::vector<int>& components, double t, const dou
 }
 
 int System::output_unknown(const Output& source) const {
-  const Slot& slot = slots_[source.component];
   switch (source.source) {
     case OutputSource::kAcross:
-      return slot.port_net[source.index];
-    case OutputSource::kVariable:
+      return slots_[source.component].port_net[source.index];
+    case OutputSource::kVariable: {
+      const Slot& slot = slots_[source.component];
       return slot.global_var[slot.layout.num_port_vars + source.index];
+    }
     case OutputSource::kObservable:
+    case OutputSource::kExpression:
       break;
   }
   return -1;
@@ -347,6 +349,12 @@ double System::output_value(const Output& source, double t, const double* y, con
   if (source.source == OutputSource::kObservable) {
     evaluate_observables(slots_[source.component], t, y, yp);
     return local_observed_[source.index];
+  }
+  if (source.source == OutputSource::kExpression) {
+    std::vector<double> items;
+    items.reserve(source.operands.size());
+    for (const Output& item : source.operands) items.push_back(output_value(item, t, y, yp));
+    return source.expression->evaluate(items);
   }
   const int unknown = output_unknown(source);
   return unknown >= 0 ? y[unknown] : 0.0;  // an unconnected optional input reads 0
@@ -388,6 +396,7 @@ void System::outputs(double t, const double* state, const double* yp, double* va
     evaluate_observables(slots_[c], t, y, yp);
     for (int o : outputs_by_component_[c]) values[o] = local_observed_[model_.outputs[o].index];
   }
+  for (int o : expression_outputs_) values[o] = output_value(model_.outputs[o], t, y, yp);
   for (std::size_t o = 0; o < output_unknown_.size(); ++o) {
     if (model_.outputs[o].scale != 1.0) values[o] /= model_.outputs[o].scale;
   }

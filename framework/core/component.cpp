@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "framework/core/registry.hpp"
+#include "framework/core/units.hpp"
 
 namespace hpsim {
 
@@ -89,10 +90,15 @@ std::string Declaration::range_subject(const RangeSpec& range) const {
   return observables[range.index].name;
 }
 
+std::string PortSpec::across_unit() const {
+  if (domain != Domain::kSignal) return std::string(domain_info(domain).across_unit);
+  return unit.empty() ? "1" : unit;
+}
+
 std::string Declaration::range_unit(const RangeSpec& range) const {
   switch (range.target) {
     case RangeSpec::Target::kPort:
-      return std::string(domain_info(ports[range.index].domain).across_unit);
+      return ports[range.index].across_unit();
     case RangeSpec::Target::kVariable:
       return variables[range.index].unit;
     case RangeSpec::Target::kObservable:
@@ -239,6 +245,18 @@ std::string Builder::text(const std::string& name, std::optional<std::string> de
   return read_or_default(std::move(spec), fallback).text;
 }
 
+std::string Builder::unit_name(const std::string& name, const std::string& description) {
+  const std::string unit = text(name, "none", description);
+  if (unit == "none") return "";
+  if (reader_.describing()) return unit;
+  try {
+    parse_unit(unit);
+  } catch (const UnitError& error) {
+    reader_.fail(name, fmt::format("'{}' is not a unit: {}", unit, error.what()));
+  }
+  return unit;
+}
+
 std::string Builder::file_path(const std::string& name, const std::string& description) {
   return reader_.resolve_path(text(name, std::nullopt, description));
 }
@@ -287,6 +305,16 @@ PortId Builder::signal_output(const std::string& name, const std::string& descri
   declaration_.ports.push_back(
       port_spec(name, Domain::kSignal, PortDirection::kOutput, description));
   return PortId{static_cast<int>(declaration_.ports.size()) - 1};
+}
+
+void Builder::signal_unit(PortId port, const std::string& unit) {
+  PortSpec& spec = declaration_.ports.at(port.index);
+  if (spec.domain != Domain::kSignal) throw std::logic_error("a unit is for signal ports");
+  try {
+    spec.unit = unit.empty() ? "" : si_unit(unit);
+  } catch (const UnitError& error) {
+    throw std::logic_error(fmt::format("port '{}': unit '{}': {}", spec.name, unit, error.what()));
+  }
 }
 
 void Builder::uses_across_derivative(PortId port) {

@@ -126,6 +126,12 @@ struct PortSpec {
   // A signal output with no finite value under these parameters: why (see
   // Builder::unavailable_output); empty: available.
   std::string unavailable;
+  // A signal's SI unit (Builder::signal_unit): what an output carries, what an input
+  // expects. Empty: not declared, so not checked where the net joins ports.
+  std::string unit;
+
+  // The SI unit of the across value: the domain's, a signal's declared unit, or "1".
+  std::string across_unit() const;
 };
 
 struct VariableSpec {
@@ -227,6 +233,9 @@ class Builder {
                      std::optional<std::string> default_value, const std::string& description);
   std::string text(const std::string& name, std::optional<std::string> default_value,
                    const std::string& description);
+  // A text parameter that names a unit ("m", "mm", "bar", "N*m"), checked to be one;
+  // "none" (the default) returns "".
+  std::string unit_name(const std::string& name, const std::string& description);
   // A required file name, relative to the netlist file that gives it (absolute kept).
   std::string file_path(const std::string& name, const std::string& description);
   // A list of reals in `unit`; empty default allowed.
@@ -239,6 +248,10 @@ class Builder {
                       bool optional = false);
   PortId signal_output(const std::string& name, const std::string& description);
   // Port options, applied after declaration.
+  // The unit of a signal port's value, any unit of its dimension ("mm" declares m): a net
+  // from an output that declares one to an input that declares another dimension is a
+  // load-time error, and the port records in it. Empty: none (the default).
+  void signal_unit(PortId port, const std::string& unit);
   void uses_across_derivative(PortId port);
   void imposes_across(PortId port);
   void across_start(PortId port, double start);

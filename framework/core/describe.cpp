@@ -66,11 +66,12 @@ std::string kind_name(const ParameterSpec& spec) {
 }
 
 std::string port_kind(const PortSpec& port) {
+  const std::string unit = port.unit.empty() ? "" : fmt::format(" [{}]", port.unit);
   switch (port.direction) {
     case PortDirection::kInput:
-      return port.optional ? "signal input (optional)" : "signal input";
+      return (port.optional ? "signal input (optional)" : "signal input") + unit;
     case PortDirection::kOutput:
-      return "signal output";
+      return "signal output" + unit;
     case PortDirection::kAcausal:
       break;
   }

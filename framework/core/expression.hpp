@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "framework/core/units.hpp"
 
@@ -58,5 +59,70 @@ EvaluatedExpression evaluate_expression_detailed(std::string_view text,
 // True if `text` refers to any `$name` (used to decide evaluation order and to show
 // expressions in diagnostics).
 bool expression_has_references(std::string_view text);
+
+// An expression over a model's items, compiled once and evaluated at every output time:
+// an output's `value:` ("1000 * (body.z - wheel.z)", "damper.p_rebound - 1 atm"). The
+// grammar is evaluate_expression's with one more operand: a dotted name ("body.z",
+// "front.damper.p_rebound") is an item. Unit symbols, functions and constants never hold
+// a dot, so a dotted name means nothing else. What holds no item is evaluated, and
+// checked, as evaluate_expression does; dimensions are checked throughout, and the
+// exponent of a dimensioned base must hold no item. Evaluation is plain IEEE arithmetic:
+// a division by zero gives an infinity and sqrt of a negative value NaN, recorded as they
+// are instead of stopping a run.
+class ItemExpression {
+ public:
+  // The SI dimension of item `name`, found at `column` (0-based) of the text. Asked once
+  // per distinct item, in order of first appearance; throws (the caller's located error)
+  // for a name that is not an item.
+  using ItemResolver = std::function<Dimension(std::string_view name, std::size_t column)>;
+
+  // Throws ExpressionError (with the column) or whatever the resolvers throw.
+  ItemExpression(std::string_view text, const ParameterResolver& parameters,
+                 const ItemResolver& items);
+
+  const Dimension& dimension() const { return dimension_; }
+  // The distinct items, in order of first appearance: the order of the values below.
+  const std::vector<std::string>& items() const { return items_; }
+  // The value (SI) at the items' values (SI).
+  double evaluate(const std::vector<double>& item_values) const;
+  // d value / d item, for each item, at the items' values: exact (dual numbers).
+  std::vector<double> gradient(const std::vector<double>& item_values) const;
+
+  // One operation; its operands come before it in nodes_.
+  struct Node {
+    enum class Op {
+      kConstant,
+      kItem,
+      kAdd,
+      kSubtract,
+      kMultiply,
+      kDivide,
+      kNegate,
+      kPower,
+      kMin,
+      kMax,
+      kAbs,
+      kSqrt,
+      kExp,
+      kLog,
+      kSin,
+      kCos,
+      kTan,
+      kAtan,
+      kTanh
+    };
+    Op op = Op::kConstant;
+    int a = -1, b = -1;  // operand nodes; for kItem, `a` is the item's index
+    double constant = 0.0;
+  };
+
+ private:
+  template <class S>
+  S evaluate_as(const S* item_values) const;
+
+  Dimension dimension_;
+  std::vector<std::string> items_;
+  std::vector<Node> nodes_;  // the last one is the expression's value
+};
 
 }  // namespace hpsim

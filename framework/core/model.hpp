@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "framework/core/component.hpp"
+#include "framework/core/expression.hpp"
 #include "framework/core/registry.hpp"
 
 namespace hpsim {
@@ -32,16 +33,21 @@ class ModelError : public std::runtime_error {
   std::string message_;
 };
 
-enum class OutputSource { kAcross, kObservable, kVariable };
+// What an output reads: a port's across value, an observable, an internal variable, or an
+// expression over such items (an output's `value:`).
+enum class OutputSource { kAcross, kObservable, kVariable, kExpression };
 
 struct Output {
   std::string name;
-  std::string unit;  // as recorded: the SI unit, or the display unit the netlist asked for
-  int component = -1;
+  std::string unit;    // as recorded: the SI unit, or the display unit the netlist asked for
+  int component = -1;  // -1 for an expression
   OutputSource source = OutputSource::kObservable;
   int index = -1;  // port, observable or variable index
   SourceLocation location;
   double scale = 1.0;  // the SI value of one `unit`: a recorded value is SI / scale
+  // kExpression: the expression, and the item behind each of its items() in that order.
+  std::shared_ptr<const ItemExpression> expression{};
+  std::vector<Output> operands{};
 };
 
 struct ComponentInstance {

@@ -234,6 +234,12 @@ std::optional<Quantity> find_unit_symbol(std::string_view symbol) {
 
 Quantity parse_unit(std::string_view unit_text) { return UnitParser(unit_text).parse(); }
 
+std::string si_unit(std::string_view unit) {
+  const Quantity parsed = parse_unit(unit);
+  if (parsed.value == 1.0 && !unit.empty()) return std::string(unit);
+  return parsed.dimension.name();
+}
+
 namespace {
 
 // Values are expressions without references; report their errors as unit errors.

@@ -70,6 +70,11 @@ std::optional<Quantity> find_unit_symbol(std::string_view symbol);
 // "N*m". Throws UnitError "unknown unit 'xyz'" or a syntax message, with the column.
 Quantity parse_unit(std::string_view unit_text);
 
+// The SI unit that a value given in `unit` is kept in: `unit` itself when it is coherent SI
+// (a scale of 1: "N*m", "m/s", "rad"), else its dimension's name ("mm" is kept in m, "bar"
+// in Pa, "deg" in 1). Throws UnitError as parse_unit does.
+std::string si_unit(std::string_view unit);
+
 // Parses "<number> [unit]" ("5.3 MPa", "70 bar", "2e-3", "-1.5 m/s") into SI. Any
 // expression without `$` references is accepted ("2*30 mm"); see expression.hpp.
 // ExpressionErrors are rethrown as UnitError with the same message and column.

@@ -49,6 +49,10 @@ void write_state_space(const StateSpaceModel& model, const std::string& path) {
       << default_names(model.inputs, "u", model.num_inputs());
   out << YAML::Key << "outputs" << YAML::Value << YAML::Flow
       << default_names(model.outputs, "y", model.num_outputs());
+  if (static_cast<int>(model.input_units.size()) == model.num_inputs() && model.num_inputs() > 0)
+    out << YAML::Key << "input_units" << YAML::Value << YAML::Flow << model.input_units;
+  if (static_cast<int>(model.output_units.size()) == model.num_outputs() && model.num_outputs() > 0)
+    out << YAML::Key << "output_units" << YAML::Value << YAML::Flow << model.output_units;
   emit_matrix(out, "A", model.A);
   emit_matrix(out, "B", model.B);
   emit_matrix(out, "C", model.C);
@@ -152,6 +156,8 @@ StateSpaceModel read_state_space(const std::string& path) {
   model.states = read_names(root, "states");
   model.inputs = read_names(root, "inputs");
   model.outputs = read_names(root, "outputs");
+  model.input_units = read_names(root, "input_units");
+  model.output_units = read_names(root, "output_units");
   if (root["fit_percent"]) model.fit_percent = root["fit_percent"].as<double>(-1.0);
   try {
     model.check();

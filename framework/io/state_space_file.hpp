@@ -5,6 +5,8 @@
 //   states: [x1, x2]          # names (optional)
 //   inputs: [u]
 //   outputs: [y]
+//   input_units: [m]          # optional: what u and y are in
+//   output_units: [mm]
 //   A: [[0.9, 0.1], [0, 0.8]] # rows
 //   B: [[0], [1]]
 //   C: [[1, 0]]

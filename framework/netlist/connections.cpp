@@ -209,6 +209,7 @@ void Loader::check_signal_inputs(const Model& model) {
   for (const Net& net : model.nets) {
     for (const PortRef& ref : net.ports) connected.emplace(ref.component, ref.port);
     check_unavailable_driver(model, net);
+    check_signal_units(model, net);
   }
   for (std::size_t c = 0; c < model.components.size(); ++c) {
     const auto& ports = model.components[c].component->declaration().ports;
@@ -242,6 +243,32 @@ void Loader::check_unavailable_driver(const Model& model, const Net& net) {
                                  "output '{}': {}",
                                  model.port_name(*driver), model.port_name(ref), source.name,
                                  source.type->name, spec(*driver).name, spec(*driver).unavailable));
+  }
+}
+
+// A signal output that declares a unit may feed an input that declares one only of its
+// dimension; a port that declares none (a gain, a filter, a source without `unit:`) is
+// not checked.
+void Loader::check_signal_units(const Model& model, const Net& net) {
+  const auto spec = [&](const PortRef& ref) -> const PortSpec& {
+    return model.components[ref.component].component->declaration().ports[ref.port];
+  };
+  const auto driver = std::find_if(net.ports.begin(), net.ports.end(), [&](const PortRef& ref) {
+    return spec(ref).direction == PortDirection::kOutput;
+  });
+  if (driver == net.ports.end() || spec(*driver).unit.empty()) return;
+  const std::string& carried = spec(*driver).unit;
+  const Dimension dimension = parse_unit(carried).dimension;
+  for (const PortRef& ref : net.ports) {
+    const std::string& expected = spec(ref).unit;
+    if (spec(ref).direction != PortDirection::kInput || expected.empty()) continue;
+    const Dimension wanted = parse_unit(expected).dimension;
+    if (wanted == dimension) continue;
+    throw ModelError(
+        net.location,
+        fmt::format("'{}' carries {} but '{}' expects {}, of another dimension "
+                    "(a signal.gain between them converts)",
+                    model.port_name(*driver), carried, model.port_name(ref), expected));
   }
 }
 

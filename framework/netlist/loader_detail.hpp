@@ -228,7 +228,7 @@ class Loader {
   // parameters.cpp
   Quantity evaluate(const ValueSource& source, const std::string& context);
   // The value of `source` in SI, checked to have the dimension of `unit`; a plain number
-  // ("5") is taken as SI already.
+  // ("5") is read in `unit` (SI for every component parameter, whose units are SI).
   double value_in_unit(const ValueSource& source, const std::string& context,
                        const std::string& unit);
 
@@ -294,16 +294,23 @@ class Loader {
   void merge_nets_across_files(Model& model);
   void check_signal_inputs(const Model& model);
   void check_unavailable_driver(const Model& model, const Net& net);
+  void check_signal_units(const Model& model, const Net& net);
 
   // outputs.cpp
-  // `role` names the reference in errors: "output 'az'" when empty.
+  // `role` names the reference in errors: "output 'az'".
   Output component_output(const std::string& name, int component, const std::string& item,
-                          const YAML::Node& target, const std::string& role = "") const;
-  // An entry of `outputs:`: 'component.item', or {of: component.item, unit: U} to record
-  // it in the unit U (of its dimension).
+                          const SourceLocation& at, const std::string& role) const;
+  // An entry of `outputs:`: 'component.item', {of: component.item, unit: U} to record it in
+  // the unit U (of its dimension), or {value: EXPRESSION, unit: U} for an expression over
+  // items (SI, or U of its dimension).
   Output resolve_output_entry(const std::string& name, const YAML::Node& entry);
+  Output expression_output(const std::string& name, const YAML::Node& value);
+  // `role` empty: "output 'NAME'".
   Output resolve_output(const std::string& name, const YAML::Node& target,
                         const std::string& role = "") const;
+  // The item `text` names, for errors located at `at`.
+  Output resolve_reference(const std::string& name, const std::string& text,
+                           const SourceLocation& at, const std::string& role) const;
   // Resolves what each sampled component of this file observes (Builder::observed_input).
   void resolve_observed_inputs(Model& model);
   void load_outputs(const YAML::Node& node, Model& model);

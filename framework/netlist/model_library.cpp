@@ -107,6 +107,22 @@ std::vector<std::string> library_subsystems() {
   return {found.begin(), found.end()};
 }
 
+namespace {
+
+// An entry as the file writes it: a value, ~, or an output's {of or value: ..., unit: U}
+// as "body.x - wheel.x [mm]".
+std::string shown_entry(const YAML::Node& entry) {
+  if (entry.IsScalar()) return entry.Scalar();
+  if (entry.IsNull()) return "~";
+  const YAML::Node what = entry.IsMap() ? (entry["of"] ? entry["of"] : entry["value"]) : entry;
+  if (!entry.IsMap() || !what.IsScalar()) return "(map)";
+  const YAML::Node unit = entry["unit"];
+  return unit && unit.IsScalar() ? fmt::format("{} [{}]", what.Scalar(), unit.Scalar())
+                                 : what.Scalar();
+}
+
+}  // namespace
+
 std::string describe_subsystem_file(const std::string& path) {
   const std::string text = read_yaml_text(path, "subsystem", SourceLocation{path, 0, 0});
   const YAML::Node root = parse_yaml(text, path);
@@ -121,8 +137,7 @@ std::string describe_subsystem_file(const std::string& path) {
     if (!node || !node.IsMap() || node.size() == 0) return;
     out += fmt::format("\n{}:\n", title);
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string value =
-          it->second.IsScalar() ? it->second.Scalar() : (it->second.IsNull() ? "~" : "(map)");
+      const std::string value = shown_entry(it->second);
       const std::string comment =
           comment_after(source, it->second.IsNull() ? it->first : it->second);
       out += fmt::format("  {:<28} {}{}\n", it->first.Scalar(), values ? value : "-> " + value,

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "framework/core/domain.hpp"
+#include "framework/core/expression.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/netlist/loader_detail.hpp"
 
 namespace hpsim::netlist_detail {
@@ -70,13 +72,22 @@ Output Loader::resolve_output_entry(const std::string& name, const YAML::Node& e
   check_map_keys(entry, "output");
   for (auto it = entry.begin(); it != entry.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (key != "of" && key != "unit") {
-      fail(it->first,
-           fmt::format("output '{}': unknown key '{}' (expected 'of' and 'unit')", name, key));
+    if (key != "of" && key != "value" && key != "unit") {
+      fail(it->first, fmt::format("output '{}': unknown key '{}' (expected 'of' or 'value', and "
+                                  "'unit'){}",
+                                  name, key, did_you_mean(key, {"of", "value", "unit"})));
     }
   }
-  if (!entry["of"]) fail(entry, fmt::format("output '{}' needs 'of: component.item'", name));
-  Output output = resolve_output(name, entry["of"]);
+  if (entry["of"] && entry["value"]) {
+    fail(entry["value"],
+         fmt::format("output '{}' has both 'of:' (an item) and 'value:' (an expression): give one",
+                     name));
+  }
+  if (!entry["of"] && !entry["value"]) {
+    fail(entry, fmt::format("output '{}' needs 'of: component.item' or 'value: EXPRESSION'", name));
+  }
+  const YAML::Node what = entry["of"] ? entry["of"] : entry["value"];
+  Output output = entry["of"] ? resolve_output(name, what) : expression_output(name, what);
   const YAML::Node unit = entry["unit"];
   if (!unit) return output;
   if (!unit.IsScalar()) fail(unit, fmt::format("output '{}': 'unit' must be a unit", name));
@@ -91,11 +102,11 @@ Output Loader::resolve_output_entry(const std::string& name, const YAML::Node& e
     natural = parse_unit(output.unit);
   } catch (const UnitError&) {
     fail(unit, fmt::format("output '{}': {} is in '{}', which has no conversion", name,
-                           entry["of"].Scalar(), output.unit));
+                           what.Scalar(), output.unit));
   }
   if (display.dimension != natural.dimension) {
     fail(unit, fmt::format("output '{}': unit '{}' has dimension {}, but {} is in {}", name,
-                           unit.Scalar(), display.dimension.name(), entry["of"].Scalar(),
+                           unit.Scalar(), display.dimension.name(), what.Scalar(),
                            natural.dimension.name()));
   }
   output.unit = unit.Scalar();
@@ -103,28 +114,73 @@ Output Loader::resolve_output_entry(const std::string& name, const YAML::Node& e
   return output;
 }
 
-// "component.item" in this file, "instance.output" of a subsystem (its named output), or a
-// path into it ("front_left.damper.p_rebound").
+Output Loader::expression_output(const std::string& name, const YAML::Node& value) {
+  const std::string role = fmt::format("output '{}'", name);
+  if (!value.IsScalar()) {
+    fail(value, fmt::format("{}: 'value' must be an expression over items, such as "
+                            "'1000 * (body.z - wheel.z)'",
+                            role));
+  }
+  const ValueSource source = value_source(value);
+  Output output;
+  output.name = name;
+  output.source = OutputSource::kExpression;
+  output.location = where(value);
+  const auto item = [&](std::string_view text, std::size_t column) {
+    const SourceLocation at = at_offset(source.where, column);
+    Output operand = resolve_reference(name, std::string(text), at, role);
+    Dimension dimension;
+    try {
+      dimension = parse_unit(operand.unit).dimension;
+    } catch (const UnitError&) {
+      throw ModelError(at, fmt::format("{}: {} is in '{}', which has no dimension hpsim knows",
+                                       role, text, operand.unit));
+    }
+    output.operands.push_back(std::move(operand));
+    return dimension;
+  };
+  try {
+    output.expression = std::make_shared<const ItemExpression>(
+        source.text, [this](std::string_view parameter) { return parameters_.get(parameter); },
+        item);
+  } catch (const ExpressionError& error) {
+    throw ModelError(at_offset(source.where, error.column()),
+                     fmt::format("{}: {} in '{}'", role, error.what(), shown(source.text)));
+  }
+  output.unit = output.expression->dimension().name();
+  return output;
+}
+
 Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
                               const std::string& role_text) const {
   const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
   if (!target.IsScalar()) fail(target, fmt::format("{} must name 'component.observable'", role));
-  const std::string text = target.Scalar();
+  return resolve_reference(name, target.Scalar(), where(target), role);
+}
+
+// "component.item" in this file, "instance.output" of a subsystem (its named output), or a
+// path into it ("front_left.damper.p_rebound").
+Output Loader::resolve_reference(const std::string& name, const std::string& text,
+                                 const SourceLocation& at, const std::string& role) const {
   const Scope* scope = &scope_;
   std::string rest = text;
   while (true) {
     const std::size_t dot = rest.find('.');
     if (dot == std::string::npos) {
-      fail(target, fmt::format("{}: '{}' is not of the form 'component.name'", role, text));
+      throw ModelError(at, fmt::format("{}: '{}' is not of the form 'component.name'", role, text));
     }
     const std::string head = rest.substr(0, dot);
     const std::string tail = rest.substr(dot + 1);
     if (auto local = scope->components.find(head); local != scope->components.end()) {
-      return component_output(name, local->second, tail, target, role);
+      return component_output(name, local->second, tail, at, role);
     }
     auto sub = scope->subsystems.find(head);
     if (sub == scope->subsystems.end()) {
-      fail(target, fmt::format("{}: unknown component '{}' in '{}'", role, head, text));
+      std::vector<std::string> names;
+      for (const auto& [component, index] : scope->components) names.push_back(component);
+      for (const auto& [subsystem, inner] : scope->subsystems) names.push_back(subsystem);
+      throw ModelError(at, fmt::format("{}: unknown component '{}' in '{}'{}", role, head, text,
+                                       did_you_mean(head, names)));
     }
     const Scope& inner = *sub->second;
     // The last name of a path is one of the subsystem's outputs, even where a component
@@ -139,13 +195,14 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
             inner.components.count(tail) > 0
                 ? fmt::format(" ('{}' is one of its components: name one of its items, '{}.{}.x')",
                               tail, head, tail)
-                : "";
-        fail(target, fmt::format("{}: subsystem '{}' ({}) has no output '{}'{} (outputs: {})", role,
-                                 head, inner.file, tail, component_note, join(available)));
+                : did_you_mean(tail, available);
+        throw ModelError(
+            at, fmt::format("{}: subsystem '{}' ({}) has no output '{}'{} (outputs: {})", role,
+                            head, inner.file, tail, component_note, join(available)));
       }
       Output output = found->second;
       output.name = name;
-      output.location = where(target);
+      output.location = at;
       return output;
     }
     scope = &inner;
@@ -154,20 +211,17 @@ Output Loader::resolve_output(const std::string& name, const YAML::Node& target,
 }
 
 Output Loader::component_output(const std::string& name, int index, const std::string& item,
-                                const YAML::Node& target, const std::string& role_text) const {
-  const std::string role = role_text.empty() ? fmt::format("output '{}'", name) : role_text;
+                                const SourceLocation& at, const std::string& role) const {
   const Model& model = context_.model;
   const Declaration& declaration = model.components[index].component->declaration();
-  Output output{name, "", index, OutputSource::kObservable, -1, where(target)};
+  Output output{name, "", index, OutputSource::kObservable, -1, at};
   if (int o = declaration.find_observable(item); o >= 0) {
     output.index = o;
     output.unit = declaration.observables[o].unit;
   } else if (int p = declaration.find_port(item); p >= 0) {
     output.source = OutputSource::kAcross;
     output.index = p;
-    const PortSpec& spec = declaration.ports[p];
-    output.unit =
-        spec.domain == Domain::kSignal ? "1" : std::string(domain_info(spec.domain).across_unit);
+    output.unit = declaration.ports[p].across_unit();
   } else if (int v = declaration.find_variable(item); v >= 0) {
     output.source = OutputSource::kVariable;
     output.index = v;
@@ -177,10 +231,11 @@ Output Loader::component_output(const std::string& name, int index, const std::s
     for (const auto& spec : declaration.observables) available.push_back(spec.name);
     for (const auto& spec : declaration.ports) available.push_back(spec.name);
     for (const auto& spec : declaration.variables) available.push_back(spec.name);
-    fail(target, fmt::format("{}: component '{}' ({}) has no observable, port or "
-                             "variable '{}' (available: {})",
-                             role, model.components[index].name, model.components[index].type->name,
-                             item, join(available)));
+    throw ModelError(
+        at, fmt::format("{}: component '{}' ({}) has no observable, port or "
+                        "variable '{}'{} (available: {})",
+                        role, model.components[index].name, model.components[index].type->name,
+                        item, did_you_mean(item, available), join(available)));
   }
   return output;
 }

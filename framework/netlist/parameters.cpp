@@ -166,8 +166,8 @@ double Loader::value_in_unit(const ValueSource& source, const std::string& conte
                              const std::string& unit) {
   const Quantity q = evaluate(source, context);
   const Quantity expected = parse_unit(unit);
-  if (q.dimension != expected.dimension &&
-      !(q.dimension.dimensionless() && is_plain_number(source.text))) {
+  if (q.dimension.dimensionless() && is_plain_number(source.text)) return q.value * expected.value;
+  if (q.dimension != expected.dimension) {
     throw ModelError(source.where, fmt::format("{}: '{}' has dimension {} but {} was expected{}",
                                                context, shown(source.text), q.dimension.name(),
                                                expected_unit_text(unit, expected.dimension),

@@ -169,6 +169,11 @@ void Loader::load_trim(const YAML::Node& node, Model& model) {
     target.name = prefix_ + text;
     target.location = where(it->first);
     target.source = resolve_output(target.name, it->first, fmt::format("trim target '{}'", text));
+    if (target.source.source == OutputSource::kExpression) {
+      fail(it->first, fmt::format("trim target '{}' is an expression output: a trim target "
+                                  "names a state, a port or an observable (one of its items)",
+                                  text));
+    }
     if (!it->second.IsScalar()) {
       fail(it->second, fmt::format("trim target '{}' must be a value in {}", text,
                                    target.source.unit.empty() ? "1" : target.source.unit));

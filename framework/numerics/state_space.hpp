@@ -20,6 +20,9 @@ struct StateSpaceModel {
   double sample_time = 0.0;  // s; discrete models only
   Eigen::MatrixXd A, B, C, D, K;
   std::vector<std::string> states, inputs, outputs;
+  // The unit of each input and output (optional: empty, or one per name): C and D give an
+  // output per unit of its unit, for an input per unit of its unit.
+  std::vector<std::string> input_units, output_units;
   double fit_percent = -1.0;  // < 0: not identified
   std::string source;         // how it was made, written as a comment
 
