@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "framework/io/state_space_file.hpp"
 #include "solvers/linearize.hpp"
+#include "tests/cli_harness.hpp"
 #include "tests/load_errors.hpp"
 #include "tests/simulation_run.hpp"
 #include "tests/temporary_folder.hpp"
@@ -244,6 +246,47 @@ TEST(SignalUnits, ASignalOfAnotherDimensionIsALocatedError) {
       "parameters: {bump: 50 mm}\n"
       "components:\n  u: {type: signal.table, times: [0, 1 s], values: [0, 0.5 * $bump]}\n",
       "net.yaml:3:56", {"'0.5 * $bump' has dimension m but 1 was expected"});
+}
+
+// From the command line: the bump model's outputs in mm, kN and g.
+class OutputExpressionsCli : public testing::CliTest {
+ protected:
+  const std::string model_ = std::string(HPSIM_SOURCE_DIR) + "/models/quarter_car/bump.yaml";
+};
+
+TEST_F(OutputExpressionsCli, TheUnitsFileAndTheMetricsCarryTheDisplayUnits) {
+  const testing::CommandResult run =
+      hpsim({"run", model_, "-o", "bump.csv", "--t-end", "1 s", "--metrics"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(testing::read_text(work() / "bump.units.csv"),
+            "name,unit\ntime,s\nroad_mm,mm\ntravel_mm,mm\ntyre_load_kN,kN\nbody_acc_g,1\n");
+  // The bump's crest, 50 mm, is in the table in mm.
+  EXPECT_NE(run.out.find("| road_mm | mm | "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" | 0 | 50 | 50 |"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("| travel_mm | mm | "), std::string::npos) << run.out;
+}
+
+TEST_F(OutputExpressionsCli, LinearizeGivesRowsInTheDisplayUnits) {
+  const testing::CommandResult linearize =
+      hpsim({"linearize", model_, "--input", "road.y", "--output", "travel_mm", "--output",
+             "tyre_load_kN", "--save", "bump.yaml"});
+  ASSERT_EQ(linearize.exit_code, 0) << linearize.err;
+  EXPECT_NE(linearize.out.find("1 inputs (value at road.y, tyre.road [m]), 2 outputs (travel_mm "
+                               "[mm], tyre_load_kN [kN])"),
+            std::string::npos)
+      << linearize.out;
+  const StateSpaceModel linear = read_state_space((work() / "bump.yaml").string());
+  EXPECT_EQ(linear.output_units, (std::vector<std::string>{"mm", "kN"}));
+  EXPECT_EQ(linear.input_units, (std::vector<std::string>{"m"}));
+  // travel_mm = 1000 (body.x - wheel.x): exactly those two states' columns.
+  for (std::size_t j = 0; j < linear.states.size(); ++j) {
+    const double expected = linear.states[j] == "body.x"    ? 1000.0
+                            : linear.states[j] == "wheel.x" ? -1000.0
+                                                            : 0.0;
+    EXPECT_EQ(linear.C(0, static_cast<Eigen::Index>(j)), expected) << linear.states[j];
+  }
+  // The tyre load per metre of road, in kN: its stiffness, 180000 N/m.
+  EXPECT_NEAR(linear.D(1, 0), 180.0, 1e-6);
 }
 
 }  // namespace

@@ -138,10 +138,11 @@ TEST(Trim, AnObservableTargetFindsTheMassThatLoadsTheSpringSo) {
 TEST(Trim, AHeldSignalIsAtItsHeldValueOnlyWhileTheTrimIsSolved) {
   // A push of 10 N on the mass, held at 0 while trimming: the preload is trimmed for the
   // mass alone (-m g), and the settle then finds the mass 10 N / k above where the trim
-  // put it. Without the hold the preload takes the push too.
+  // put it. Without the hold the preload takes the push too. The push is a signal in
+  // newtons, and so is its held value.
   const std::string push =
       "  push: {type: translational.force}\n"
-      "  push_value: {type: signal.constant, value: 10}\n";
+      "  push_value: {type: signal.constant, unit: N, value: 10 N}\n";
   const auto netlist = [&](const std::string& hold) {
     std::string text = hanging_mass(
         ", preload: $f", "trim: {unknowns: [f], targets: {mass.x: 0 m}" + hold + "}\n", "settle");
@@ -150,7 +151,7 @@ TEST(Trim, AHeldSignalIsAtItsHeldValueOnlyWhileTheTrimIsSolved) {
     text.insert(text.find("outputs:"), "  - [push_value.y, push.u]\n");
     return text;
   };
-  const auto held = testing::simulate_text(netlist(", hold: {push_value.y: 0}"));
+  const auto held = testing::simulate_text(netlist(", hold: {push_value.y: 0 N}"));
   EXPECT_NEAR(trimmed(held, "f"), -2.0 * kG, 1e-8 * 2.0 * kG);
   // The settle's damping (1e5 N s/m on 1000 N/m: a 100 s time constant) leaves e^-10 of
   // the way after its 1000 s.

@@ -217,8 +217,8 @@ void Loader::load_trim(const YAML::Node& node, Model& model) {
       }
       if (!it->second.IsScalar())
         fail(it->second, fmt::format("trim hold '{}' must be a value", text));
-      hold.value =
-          value_in_unit(value_source(it->second), fmt::format("trim hold '{}'", text), "1");
+      hold.value = value_in_unit(value_source(it->second), fmt::format("trim hold '{}'", text),
+                                 hold.source.unit);
       section.holds.push_back(std::move(hold));
     }
   }
