@@ -1,5 +1,6 @@
-// Outputs: `outputs:`, and the references to a component's item, a subsystem's output or a
-// path into nested subsystems that outputs, observed inputs and trim targets make.
+// Outputs: `outputs:` (an item, in a unit of its own, or an expression over items), and the
+// references to a component's item, a subsystem's output or a path into nested subsystems
+// that outputs, expressions, observed inputs and trim targets make.
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
