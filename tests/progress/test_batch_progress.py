@@ -36,8 +36,12 @@ def main():
         failed_line = text.find("case bad_parameter__spring.stiffness_100N_m failed:")
         if failed_line < 0 or not text[:failed_line].endswith("\r\x1b[K"):
             failures.append("on a terminal: a failed case's line does not clear the bar first")
+        # The last bar drawn is cleared before the summary; the line just before it may be
+        # the last failed case's, which cleared the bar itself.
         summary = text.find("failing_study: 6 cases, 4 failed")
-        if summary < 0 or not text[:summary].endswith("\r\x1b[K"):
+        last_bar = text.rfind("\r\x1b[Khpsim: [", 0, max(summary, 0))
+        if summary < 0 or "\r\x1b[K" not in text[last_bar + 1:summary] or \
+                not text[:summary].endswith(("\r\x1b[K", "\n")):
             failures.append(f"on a terminal: the bar is not cleared before the summary: {text[-300:]!r}")
         if "done: good" in text:
             failures.append("on a terminal: per-case done lines under the bar")
