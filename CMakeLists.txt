@@ -35,6 +35,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 CONFIG REQUIRED)
+# `hpsim optimize`: NLopt's algorithms through its C++ header nlopt.hpp (Debian's
+# libnlopt-cxx-dev, which brings libnlopt-dev and its CMake package NLopt::nlopt).
+find_package(NLopt CONFIG REQUIRED)
 
 set(HPSIM_WARNINGS -Wall -Wextra)
 
@@ -91,7 +94,7 @@ hpsim_layer(analysis DIRECTORIES framework/analysis LAYERS core io)
 hpsim_layer(components RECURSE components LAYERS core numerics io)
 hpsim_layer(solvers DIRECTORIES solvers LAYERS core numerics assembly PRIVATE ${HPSIM_SUNDIALS})
 hpsim_layer(study DIRECTORIES study LAYERS core numerics netlist assembly io analysis solvers
-            PRIVATE yaml-cpp)
+            PRIVATE yaml-cpp NLopt::nlopt)
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND)
   # `mpirun -np N hpsim batch ...` spreads a study's cases over the ranks.

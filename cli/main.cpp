@@ -34,11 +34,13 @@
 #include "framework/io/state_space_file.hpp"
 #include "framework/netlist/model_library.hpp"
 #include "framework/netlist/netlist.hpp"
+#include "framework/netlist/set_file.hpp"
 #include "framework/numerics/identify.hpp"
 #include "framework/numerics/state_space.hpp"
 #include "solvers/linearize.hpp"
 #include "solvers/simulator.hpp"
 #include "study/batch.hpp"
+#include "study/optimize.hpp"
 
 namespace {
 
@@ -111,10 +113,13 @@ double wall_limit(const std::string& text) {
   throw CLI::ValidationError("--max-wall", "the limit must be > 0");
 }
 
+// --set-file's overrides, then --set's (which win over them).
 LoadOptions make_options(const std::vector<std::string>& settings, const std::string& t_end,
-                         const std::string& max_wall = "") {
+                         const std::string& max_wall = "", const std::string& set_file = "") {
   LoadOptions options;
-  options.overrides = parse_overrides(settings);
+  if (!set_file.empty()) options.overrides = hpsim::read_set_file(set_file);
+  const auto given = parse_overrides(settings);
+  options.overrides.insert(options.overrides.end(), given.begin(), given.end());
   if (!max_wall.empty()) options.max_wall = wall_limit(max_wall);
   if (!t_end.empty()) {
     try {
@@ -227,6 +232,30 @@ int command_batch(hpsim::BatchOptions options) {
     });
   };
   const int status = hpsim::run_batch(options);
+  line.clear();
+  return status;
+}
+
+// `hpsim optimize`: evaluations done, the best feasible objective and the time left at most
+// on a StatusLine, the lines about evaluations and runs above it.
+int command_optimize(hpsim::OptimizeOptions options) {
+  StatusLine line(StatusLine::wanted(options.quiet));
+  options.on_message = [&line](const std::string& message) { line.print(message); };
+  options.on_progress = [&line](const hpsim::OptimizeProgress& progress) {
+    if (progress.runs_done == progress.runs) return line.clear();
+    line.draw([&] {
+      const std::string left = time_left(progress.eta);
+      const std::string unit = progress.unit == "1" ? "" : " " + progress.unit;
+      return fmt::format("{}{}/{} evaluations, {}/{} runs done, best feasible {}{}",
+                         progress.rank > 0 ? fmt::format("rank {}: ", progress.rank) : "",
+                         progress.evaluations, progress.budget, progress.runs_done, progress.runs,
+                         std::isnan(progress.best) ? std::string("none yet")
+                                                   : fmt::format("{:.5g}", progress.best),
+                         std::isnan(progress.best) ? "" : unit) +
+             (left.empty() ? "" : ", ETA <= " + left);
+    });
+  };
+  const int status = hpsim::run_optimize(options);
   line.clear();
   return status;
 }
@@ -754,6 +783,14 @@ int main(int argc, char** argv) {
 
   std::string model_path, output_path, t_end, type_name;
   std::vector<std::string> settings, plugins;
+  std::string set_file;
+  const auto add_set_file_option = [&](CLI::App* command) {
+    command
+        ->add_option("--set-file", set_file,
+                     "overrides from a YAML map of parameter: value (best.yaml of `optimize`); "
+                     "--set wins over them")
+        ->check(CLI::ExistingFile);
+  };
   bool quiet = false, all = false, markdown = false;
   const auto add_plugin_option = [&](CLI::App* command) {
     command->add_option("--plugin", plugins, "load a component plugin (.so); repeatable");
@@ -765,6 +802,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   run->add_option("-o,--output", output_path, "CSV file (default: <model name>.csv)");
   run->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  add_set_file_option(run);
   run->add_option("--t-end", t_end, "end time, e.g. '2 s'");
   std::string max_wall;
   run->add_option("--max-wall", max_wall,
@@ -784,6 +822,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   check->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  add_set_file_option(check);
   bool check_verbose = false;
   std::string spy_path;
   check->add_flag("-v,--verbose", check_verbose,
@@ -814,6 +853,7 @@ int main(int argc, char** argv) {
   graph->add_option("--within", graph_within,
                     "draw only this subsystem instance, e.g. truck.corner1");
   graph->add_option("--set", settings, "override a parameter: name=value or component.param=value");
+  add_set_file_option(graph);
   add_plugin_option(graph);
 
   CLI::App* list = app.add_subcommand("list", "list the component types");
@@ -863,6 +903,11 @@ int main(int argc, char** argv) {
                   "keep the cases whose results are complete (an interrupted batch goes on)");
   std::string batch_max_wall;
   batch->add_option("--max-wall", batch_max_wall, "wall-time limit per case, e.g. '10 min'");
+  batch
+      ->add_option("--set-file", batch_options.set_file,
+                   "overrides for every case, from a YAML map of parameter: value (best.yaml of "
+                   "`optimize`); the study's own win over them")
+      ->check(CLI::ExistingFile);
   batch->add_flag("-q,--quiet", batch_options.quiet,
                   "no progress line and no line per case on success (failures still go to "
                   "stderr)");
@@ -878,12 +923,34 @@ int main(int argc, char** argv) {
   merge->add_option("directories", merge_directories, "results folders of the shards")->required();
   merge->add_option("-o,--output", merge_output, "where summary.csv and summary.md go")->required();
 
+  hpsim::OptimizeOptions optimize_options;
+  CLI::App* optimize = app.add_subcommand(
+      "optimize", "tune an optimization study's variables with NLopt (history, best, summary)");
+  optimize->add_option("study", optimize_options.study, "study file (.yaml, kind: optimize)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  optimize->add_option("-o,--output", optimize_options.output_directory,
+                       "results folder (default: <study>_results)");
+  add_whole_number_option(optimize, "-j,--jobs", optimize_options.jobs, 1, max_jobs,
+                          "cases at a time (default: all cores)");
+  optimize->add_flag("--resume", optimize_options.resume,
+                     "reuse every evaluation whose case folders are complete (an interrupted "
+                     "optimization goes on to the same optimum)");
+  optimize->add_flag("--strict", optimize_options.strict,
+                     "a variable leaving its physical range fails its case (infeasible)");
+  std::string optimize_max_wall;
+  optimize->add_option("--max-wall", optimize_max_wall, "wall-time limit per case, e.g. '10 min'");
+  optimize->add_flag("-q,--quiet", optimize_options.quiet,
+                     "no progress line, no line per run and no closing line");
+  add_plugin_option(optimize);
+
   CLI::App* linearize = app.add_subcommand("linearize", "modes of the model about its start state");
   linearize->add_option("model", model_path, "netlist file (.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   linearize->add_option("--set", settings,
                         "override a parameter: name=value or component.param=value");
+  add_set_file_option(linearize);
   LinearizeOptions linearize_options;
   linearize->add_option("--max-frequency", linearize_options.max_frequency,
                         "list modes up to this frequency [Hz]");
@@ -958,24 +1025,30 @@ int main(int argc, char** argv) {
   try {
     for (const std::string& plugin : plugins) hpsim::load_plugin(plugin);
     if (run->parsed()) {
-      LoadOptions options = make_options(settings, t_end, max_wall);
+      LoadOptions options = make_options(settings, t_end, max_wall, set_file);
       options.strict = strict;
       return command_run(model_path, output_path, options, quiet, metrics, metrics_from);
     }
     if (check->parsed()) {
-      return command_check(model_path, make_options(settings, ""), check_verbose, spy_path);
+      return command_check(model_path, make_options(settings, "", "", set_file), check_verbose,
+                           spy_path);
     }
     if (graph->parsed()) {
-      return command_graph(model_path, make_options(settings, ""), graph_output, graph_depth,
-                           graph_within);
+      return command_graph(model_path, make_options(settings, "", "", set_file), graph_output,
+                           graph_depth, graph_within);
     }
     if (describe->parsed()) return command_describe(type_name, all, markdown);
     if (batch->parsed()) {
       if (!batch_max_wall.empty()) batch_options.max_wall = wall_limit(batch_max_wall);
       return command_batch(batch_options);
     }
+    if (optimize->parsed()) {
+      if (!optimize_max_wall.empty()) optimize_options.max_wall = wall_limit(optimize_max_wall);
+      return command_optimize(optimize_options);
+    }
     if (linearize->parsed())
-      return command_linearize(model_path, make_options(settings, ""), linearize_options);
+      return command_linearize(model_path, make_options(settings, "", "", set_file),
+                               linearize_options);
     if (identify->parsed()) return command_identify(identify_options);
     if (merge->parsed()) return hpsim::run_merge(merge_study, merge_directories, merge_output);
     if (loop->parsed()) {

@@ -17,6 +17,7 @@
 
 #include "framework/core/interruption.hpp"
 #include "framework/io/output_file.hpp"
+#include "framework/netlist/set_file.hpp"
 #include "solvers/simulator.hpp"
 #include "study/study.hpp"
 
@@ -110,6 +111,16 @@ class Progress {
   Clock::time_point start_ = Clock::now();
 };
 
+// An optimization's cases are the optimizer's to choose.
+void refuse_optimization(const Study& study, const std::string& path) {
+  if (study.kind == StudyKind::kOptimize) {
+    throw std::invalid_argument(
+        fmt::format("{} is an optimization study (kind: optimize): run it with `hpsim optimize "
+                    "{} -o DIR`",
+                    path, path));
+  }
+}
+
 // One case of a worker: kept (--resume) or run, and reported.
 void process_case(const Study& study, const StudyCase& study_case, const std::string& directory,
                   bool resume, Progress& progress, std::atomic<int>& resumed) {
@@ -158,6 +169,12 @@ int run_batch(const BatchOptions& options) {
 #endif
   Study study = load_study(options.study);
   throw_if_interrupted("while loading the study");
+  refuse_optimization(study, options.study);
+  if (!options.set_file.empty()) {
+    const Overrides first = read_set_file(options.set_file);
+    for (VariantSpec& variant : study.variants)
+      variant.overrides.insert(variant.overrides.begin(), first.begin(), first.end());
+  }
   if (options.max_wall > 0.0) study.max_wall = options.max_wall;
   study.strict = options.strict;
   const std::vector<StudyCase> all = study.cases();
@@ -281,6 +298,7 @@ int run_merge(const std::string& study_path, const std::vector<std::string>& dir
               const std::string& output_directory) {
   const Study study = load_study(study_path);
   throw_if_interrupted("while loading the study");
+  refuse_optimization(study, study_path);
   create_output_folder(output_directory);
   std::vector<std::string> damaged;
   const int missing = write_summary(study, directories, output_directory, &damaged);

@@ -31,6 +31,9 @@ struct BatchOptions {
   bool resume = false;    // keep cases whose metrics are complete
   double max_wall = 0.0;  // s per case; 0: the study's setting or none
   bool strict = false;    // a physical-range violation fails its case
+  // A set file (best.yaml of `hpsim optimize`): its overrides come first in every case, so
+  // that the study's own (variants, sweep, repeats) win over them.
+  std::string set_file;
   // No line per finished case and no closing line on stdout; failures and warnings are
   // still reported.
   bool quiet = false;

@@ -201,19 +201,6 @@ double read_change(const std::string& path, const Entry& entry) {
   return change;
 }
 
-// What load_model says of `--set name=...` for a name the model does not have.
-std::string unknown_parameter_message(const std::string& model_path, const LoadOptions& options,
-                                      const std::string& name) {
-  LoadOptions probe = options;
-  probe.overrides.emplace_back(name, "0");
-  try {
-    (void)load_model(model_path, probe);
-  } catch (const ModelError& error) {
-    if (error.where().file.rfind("--set " + name + "=", 0) == 0) return error.message();
-  }
-  return fmt::format("the model has no parameter '{}'", name);
-}
-
 // An explicit low or high value, against the nominal value of a parameter it sets: a
 // number needs the nominal's dimension (and its unit), a word is left to the model.
 void check_explicit(const std::string& path, const YAML::Node& node, const std::string& name,
@@ -331,6 +318,18 @@ void check_metrics(const YAML::Node& root, const std::string& path, const Study&
 }
 
 }  // namespace
+
+std::string unknown_parameter_message(const std::string& model_path, const LoadOptions& options,
+                                      const std::string& name) {
+  LoadOptions probe = options;
+  probe.overrides.emplace_back(name, "0");
+  try {
+    (void)load_model(model_path, probe);
+  } catch (const ModelError& error) {
+    if (error.where().file.rfind("--set " + name + "=", 0) == 0) return error.message();
+  }
+  return fmt::format("the model has no parameter '{}'", name);
+}
 
 void read_sensitivity(const YAML::Node& root, const std::string& path, Study& study) {
   const YAML::Node model = root["model"];

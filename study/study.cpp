@@ -17,6 +17,7 @@
 
 #include "framework/assembly/system.hpp"
 #include "framework/core/interruption.hpp"
+#include "framework/core/suggest.hpp"
 #include "framework/core/units.hpp"
 #include "framework/core/yaml_text.hpp"
 #include "framework/io/csv_table.hpp"
@@ -117,10 +118,10 @@ using study_detail::check_folder_name;
 using study_detail::check_model_exists;
 using study_detail::fail;
 using study_detail::format_value;
-using study_detail::shown_to_read;
 using study_detail::located;
 using study_detail::read_overrides;
 using study_detail::scalar;
+using study_detail::shown_to_read;
 
 namespace {
 
@@ -155,8 +156,41 @@ std::string required(const std::string& file, const YAML::Node& entry, const std
   return scalar(file, node, what);
 }
 
-// A folder-safe form of a parameter value: "20 ms" -> "20ms", "1/3" -> "1_3".
-std::string slug(const std::string& text) {
+}  // namespace
+
+MetricSpec study_detail::read_metric(const std::string& file, const YAML::Node& entry) {
+  if (!entry.IsMap()) fail(file, entry, "a metric must be a map {output: ..., statistic: ...}");
+  MetricSpec metric;
+  metric.output = required(file, entry, "output", "a metric's 'output'");
+  metric.statistic = entry["statistic"] ? required(file, entry, "statistic", "'statistic'") : "rms";
+  if (kStatistics.count(metric.statistic) == 0) {
+    std::vector<std::string> known(kStatistics.begin(), kStatistics.end());
+    fail(file, entry["statistic"],
+         fmt::format("unknown statistic '{}'{} (known: {})", metric.statistic,
+                     did_you_mean(metric.statistic, known), fmt::join(known, ", ")));
+  }
+  metric.name = entry["name"] ? required(file, entry, "name", "'name'")
+                              : metric.output + "_" + metric.statistic;
+  check_column_name(file, entry["name"] ? entry["name"] : entry, "a metric name", metric.name);
+  try {
+    if (entry["period"]) metric.period = parse_value_as(entry["period"].Scalar(), "s");
+    if (entry["velocity"]) metric.velocity = parse_value_as(entry["velocity"].Scalar(), "m/s");
+  } catch (const UnitError& error) {
+    fail(file, entry, fmt::format("metric '{}': {}", metric.name, error.what()));
+  }
+  if (metric.statistic.rfind("loop_", 0) == 0 && !(metric.period > 0)) {
+    fail(file, entry, fmt::format("metric '{}': loop statistics need a 'period'", metric.name));
+  }
+  if (entry["better"]) {
+    const std::string better = required(file, entry, "better", "'better'");
+    if (better != "lower" && better != "higher")
+      fail(file, entry["better"], "'better' is lower or higher");
+    metric.lower_is_better = better == "lower";
+  }
+  return metric;
+}
+
+std::string study_detail::slug(const std::string& text) {
   std::string out;
   for (char c : text) {
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') {
@@ -168,9 +202,15 @@ std::string slug(const std::string& text) {
   return out;
 }
 
-std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const std::string& file,
-                                                                         const YAML::Node& node,
-                                                                         const std::string& what) {
+using study_detail::slug;
+
+std::string study_detail::repeat_suffix(const Study& study, int repeat) {
+  if (study.repeats.first.empty()) return "";
+  return "__" + slug(study.repeats.first) + "_" + slug(study.repeats.second[repeat]);
+}
+
+std::vector<std::pair<std::string, std::vector<std::string>>> study_detail::read_lists(
+    const std::string& file, const YAML::Node& node, const std::string& what) {
   std::vector<std::pair<std::string, std::vector<std::string>>> lists;
   if (!node) return lists;
   if (!node.IsMap())
@@ -208,6 +248,8 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const s
   }
   return lists;
 }
+
+namespace {
 
 // The product, or std::nullopt when it does not fit in std::size_t.
 std::optional<std::size_t> product(const std::vector<std::size_t>& factors) {
@@ -281,7 +323,7 @@ std::vector<StudyCase> Study::cases() const {
         if (!sweep.empty()) study_case.name += "__" + slug(point_label(point));
         if (!repeats.first.empty()) {
           study_case.overrides.emplace_back(repeats.first, repeats.second[repeat]);
-          study_case.name += "__" + slug(repeats.first) + "_" + slug(repeats.second[repeat]);
+          study_case.name += study_detail::repeat_suffix(*this, repeat);
         }
         result.push_back(std::move(study_case));
       }
@@ -374,6 +416,20 @@ void check_cases(const std::string& path, const YAML::Node& root, const Study& s
 const std::set<std::string> kCommonKeys = {"study", "description", "kind", "metrics", "settings"};
 const std::set<std::string> kComparisonKeys = {"variants", "baseline", "sweep", "repeats"};
 const std::set<std::string> kSensitivityKeys = {"model", "set", "parameters"};
+const std::set<std::string> kOptimizeKeys = {"model",  "set",       "variables",   "objective",
+                                             "robust", "algorithm", "constraints", "multistart"};
+
+const std::set<std::string>& keys_of(StudyKind kind) {
+  switch (kind) {
+    case StudyKind::kSensitivity:
+      return kSensitivityKeys;
+    case StudyKind::kOptimize:
+      return kOptimizeKeys;
+    case StudyKind::kComparison:
+      break;
+  }
+  return kComparisonKeys;
+}
 
 std::string listed(const std::set<std::string>& first, const std::set<std::string>& second) {
   std::vector<std::string> keys(first.begin(), first.end());
@@ -387,25 +443,35 @@ StudyKind read_kind(const YAML::Node& root, const std::string& path) {
   const std::string text = scalar(path, kind, "'kind'");
   if (text == "comparison") return StudyKind::kComparison;
   if (text == "sensitivity") return StudyKind::kSensitivity;
-  fail(path, kind, fmt::format("unknown study kind '{}' (known: comparison, sensitivity)", text));
+  if (text == "optimize") return StudyKind::kOptimize;
+  fail(path, kind,
+       fmt::format("unknown study kind '{}' (known: comparison, sensitivity, optimize)", text));
 }
 
-// Every key belongs to the study's kind; one of the other kind is named as such.
+// Every key belongs to the study's kind; one of another kind is named as such.
 void check_keys(const YAML::Node& root, const std::string& path, StudyKind kind) {
-  const bool sensitivity = kind == StudyKind::kSensitivity;
-  const std::set<std::string>& own = sensitivity ? kSensitivityKeys : kComparisonKeys;
-  const std::set<std::string>& other = sensitivity ? kComparisonKeys : kSensitivityKeys;
+  const std::set<std::string>& own = keys_of(kind);
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (kCommonKeys.count(key) != 0 || own.count(key) != 0) continue;
-    if (other.count(key) != 0) {
+    if (kComparisonKeys.count(key) != 0) {
       fail(path, it->first,
-           sensitivity ? fmt::format("'{}:' belongs to a comparison study; a sensitivity study "
-                                     "takes one 'model:' (with its 'set:') and 'parameters:'",
-                                     key)
-                       : fmt::format("'{}:' belongs to a sensitivity study: add 'kind: "
-                                     "sensitivity' (a comparison study takes 'variants:')",
-                                     key));
+           fmt::format("'{}:' belongs to a comparison study; this one ({}) takes one 'model:' "
+                       "(with its 'set:')",
+                       key,
+                       kind == StudyKind::kSensitivity ? "kind: sensitivity" : "kind: optimize"));
+    }
+    if (kOptimizeKeys.count(key) != 0 && kSensitivityKeys.count(key) == 0) {
+      fail(path, it->first,
+           fmt::format("'{}:' belongs to an optimization study: add 'kind: optimize'", key));
+    }
+    if (kSensitivityKeys.count(key) != 0) {
+      fail(path, it->first,
+           kind == StudyKind::kComparison
+               ? fmt::format("'{}:' belongs to a sensitivity study: add 'kind: "
+                             "sensitivity' (a comparison study takes 'variants:')",
+                             key)
+               : fmt::format("'{}:' belongs to a sensitivity study: add 'kind: sensitivity'", key));
     }
     fail(path, it->first,
          fmt::format("unknown key '{}' (expected one of: {})", key, listed(kCommonKeys, own)));
@@ -443,8 +509,8 @@ void read_variants(const YAML::Node& root, const std::string& path, Study& study
     if (index < 0) fail(path, baseline, fmt::format("baseline '{}' is not a variant", name));
     study.baseline = index;
   }
-  study.sweep = read_lists(path, root["sweep"], "sweep");
-  const auto repeats = read_lists(path, root["repeats"], "repeats");
+  study.sweep = study_detail::read_lists(path, root["sweep"], "sweep");
+  const auto repeats = study_detail::read_lists(path, root["repeats"], "repeats");
   if (repeats.size() > 1) fail(path, root["repeats"], "'repeats:' takes one parameter (e.g. seed)");
   if (!repeats.empty()) study.repeats = repeats.front();
 }
@@ -465,44 +531,19 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
     study.name = std::filesystem::path(path).stem().string();
   }
   const YAML::Node metrics = root["metrics"];
-  if (!metrics || !metrics.IsSequence() || metrics.size() == 0) {
+  // An optimization's objective and constraints are metrics of their own; more are optional.
+  if ((study.kind != StudyKind::kOptimize || metrics) &&
+      (!metrics || !metrics.IsSequence() || metrics.size() == 0)) {
     fail(path, metrics ? metrics : root, "'metrics:' must be a list of {output, statistic}");
   }
   std::set<std::string> metric_names;
-  for (const YAML::Node& entry : metrics) {
-    if (!entry.IsMap()) fail(path, entry, "a metric must be a map {output: ..., statistic: ...}");
-    MetricSpec metric;
-    metric.output = required(path, entry, "output", "a metric's 'output'");
-    metric.statistic =
-        entry["statistic"] ? required(path, entry, "statistic", "'statistic'") : "rms";
-    if (kStatistics.count(metric.statistic) == 0) {
-      std::string known;
-      for (const auto& s : kStatistics) known += (known.empty() ? "" : ", ") + s;
-      fail(path, entry["statistic"],
-           fmt::format("unknown statistic '{}' (known: {})", metric.statistic, known));
+  if (metrics) {
+    for (const YAML::Node& entry : metrics) {
+      study.metrics.push_back(study_detail::read_metric(path, entry));
+      if (!metric_names.insert(study.metrics.back().name).second) {
+        fail(path, entry, fmt::format("duplicate metric name '{}'", study.metrics.back().name));
+      }
     }
-    metric.name = entry["name"] ? required(path, entry, "name", "'name'")
-                                : metric.output + "_" + metric.statistic;
-    check_column_name(path, entry["name"] ? entry["name"] : entry, "a metric name", metric.name);
-    if (!metric_names.insert(metric.name).second) {
-      fail(path, entry, fmt::format("duplicate metric name '{}'", metric.name));
-    }
-    try {
-      if (entry["period"]) metric.period = parse_value_as(entry["period"].Scalar(), "s");
-      if (entry["velocity"]) metric.velocity = parse_value_as(entry["velocity"].Scalar(), "m/s");
-    } catch (const UnitError& error) {
-      fail(path, entry, fmt::format("metric '{}': {}", metric.name, error.what()));
-    }
-    if (metric.statistic.rfind("loop_", 0) == 0 && !(metric.period > 0)) {
-      fail(path, entry, fmt::format("metric '{}': loop statistics need a 'period'", metric.name));
-    }
-    if (entry["better"]) {
-      const std::string better = required(path, entry, "better", "'better'");
-      if (better != "lower" && better != "higher")
-        fail(path, entry["better"], "'better' is lower or higher");
-      metric.lower_is_better = better == "lower";
-    }
-    study.metrics.push_back(metric);
   }
   if (const YAML::Node settings = root["settings"]) {
     if (!settings.IsMap())
@@ -529,6 +570,9 @@ Study study_from_yaml(const YAML::Node& root, const std::string& path) {
   // After the metrics and settings: a sensitivity study checks its metrics on its model.
   if (study.kind == StudyKind::kSensitivity) {
     study_detail::read_sensitivity(root, path, study);
+  } else if (study.kind == StudyKind::kOptimize) {
+    study_detail::read_optimization(root, path, study);
+    return study;  // its cases are the optimizer's to choose
   } else {
     read_variants(root, path, study);
   }

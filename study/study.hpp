@@ -39,7 +39,56 @@ struct VariantSpec {
   Overrides overrides;
 };
 
-enum class StudyKind { kComparison, kSensitivity };
+enum class StudyKind { kComparison, kSensitivity, kOptimize };
+
+// A design variable of an optimization study: a `--set` name, continuous between `min`
+// and `max` (linearly or logarithmically scaled for the optimizer), or enumerated.
+struct DesignVariable {
+  std::string name;
+  double min = 0.0, max = 0.0, start = 0.0;  // SI
+  bool log_scale = false;
+  std::string unit;         // the study file's unit of min ("MPa"); "" for a plain number
+  double unit_scale = 1.0;  // SI per unit
+  // Enumerated (a choice, or whole numbers from min to max): the `--set` values, each the
+  // subject of local optimizations of its own; empty for a continuous variable.
+  std::vector<std::string> values;
+  std::string model_text;  // the model's value, as the model writes it
+
+  bool continuous() const { return values.empty(); }
+  // The `--set` value of `si`, in the variable's unit to 10 significant digits (what a
+  // case runs with, what history.csv and best.yaml show); the bounds themselves when `si`
+  // is at or past one.
+  std::string text(double si) const;
+};
+
+// An upper or lower limit on a metric of an optimization.
+struct DesignConstraint {
+  std::size_t metric = 0;  // index into Study::metrics
+  bool upper = true;       // metric <= limit; false: metric >= limit
+  double limit = 0.0;      // in the metric's unit (as metrics.csv writes it)
+  std::string limit_text;  // as the study file gives it ("15 mm")
+};
+
+// What `kind: optimize` adds to a study: the variables, the goal and the NLopt algorithm.
+// The cases are the evaluations the optimizer asks for; variants[0] is the baseline (the
+// model with the study's `set:`), and `repeats` are the robust repeats averaged in each
+// evaluation.
+struct Optimization {
+  std::vector<DesignVariable> variables;
+  std::size_t objective = 0;  // index into Study::metrics
+  bool maximize = false;
+  std::vector<DesignConstraint> constraints;
+  std::string algorithm = "cobyla";  // NLopt's, as the study file names it (lower case)
+  std::string local_algorithm;       // auglag's subsidiary local algorithm
+  int max_evaluations = 0;           // per local optimization
+  double xtol_rel = 1e-4, ftol_rel = 0.0;
+  double initial_step = 0.1;  // of each continuous variable's scaled range [0, 1]
+  // A constraint holds when the metric is past its limit by at most this fraction of the
+  // limit (NLopt's constraint tolerance, and what counts as feasible).
+  double constraint_tolerance = 1e-4;
+  int multistart = 1;
+  unsigned seed = 1;  // of the stochastic algorithms; start k uses seed + k
+};
 
 // A parameter of a sensitivity study: changed alone to its low and to its high value.
 struct Perturbation {
@@ -74,6 +123,7 @@ struct Study {
   // high side: variants[1 + 2 i] and variants[2 + 2 i] for perturbations[i].
   std::vector<VariantSpec> variants;
   std::vector<Perturbation> perturbations;
+  Optimization optimization;  // kind: optimize
   int baseline = 0;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweep;
   std::pair<std::string, std::vector<std::string>> repeats;  // empty name: none

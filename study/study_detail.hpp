@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framework/core/model.hpp"
+#include "framework/netlist/netlist.hpp"
 #include "study/study.hpp"
 
 namespace hpsim::study_detail {
@@ -29,6 +30,18 @@ void check_folder_name(const std::string& file, const YAML::Node& node, const st
 // The variant's model file exists; the error is located at `node` (its 'model:').
 void check_model_exists(const std::string& file, const YAML::Node& node, const Study& study,
                         const VariantSpec& variant);
+// A metric of the study file's `metrics:` (or an optimization's objective or constraint):
+// {output, statistic, name, period, velocity, better}.
+MetricSpec read_metric(const std::string& file, const YAML::Node& entry);
+// A folder-safe form of a parameter value: "20 ms" -> "20ms", "1/3" -> "1_3".
+std::string slug(const std::string& text);
+// "__seed_3": what a case's folder name gets for its repeat; "" without repeats.
+std::string repeat_suffix(const Study& study, int repeat);
+// A map of parameter: [values] (`sweep:`, `repeats:`), each value giving a case folder
+// name of its own; `what` names the key in messages.
+std::vector<std::pair<std::string, std::vector<std::string>>> read_lists(const std::string& file,
+                                                                         const YAML::Node& node,
+                                                                         const std::string& what);
 // Numbers as the summaries and metrics.csv write them: 10 significant digits.
 std::string format_value(double value);
 // A summary cell: the value, or n/a for NaN.
@@ -37,6 +50,28 @@ std::string shown(double value);
 // A sensitivity study's model, set and parameters from its file (study.cpp reads the
 // rest: name, metrics, settings).
 void read_sensitivity(const YAML::Node& root, const std::string& path, Study& study);
+
+// An optimization study's model, set, variables, objective, constraints, robust repeats,
+// algorithm and multistart (study.cpp reads the rest).
+void read_optimization(const YAML::Node& root, const std::string& path, Study& study);
+
+// The NLopt algorithms an optimization study can name: the derivative-free ones (a
+// simulation gives no gradient).
+struct NloptAlgorithm {
+  std::string name;          // as the study file names it: cobyla
+  std::string nlopt_name;    // as NLopt does: LN_COBYLA
+  bool global = false;       // searches the whole box (needs max_evaluations)
+  bool constraints = false;  // takes inequality constraints
+  bool stochastic = false;   // draws random numbers (seeded)
+  std::string description;
+};
+const std::vector<NloptAlgorithm>& nlopt_algorithms();
+const NloptAlgorithm* find_nlopt_algorithm(const std::string& name);
+
+// What load_model says of `--set name=...` for a name the model does not have (with the
+// loader's "did you mean").
+std::string unknown_parameter_message(const std::string& model_path, const LoadOptions& options,
+                                      const std::string& name);
 
 // The cases' results read back from their folders.
 struct StudyResults {

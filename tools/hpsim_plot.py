@@ -8,6 +8,7 @@ Called by the C++ CLI as `/usr/bin/python3 tools/hpsim_plot.py <kind> ...`:
   loop     CSV... -o FIG [--displacement COL] [--velocity COL] [--force COL] [--period T]
   bars     SUMMARY.csv -o FIG [--metrics NAME...]
   tornado  SUMMARY.csv -o FIG [--metrics NAME...] [--top N] [--relative]
+  convergence DIR [-o FIG]   (an `hpsim optimize` folder; default FIG: DIR/convergence.png)
 
 Every kind also takes --title TEXT. FIG ends in .png or .svg. Units come from the
 sidecar X.units.csv next to X.csv when it exists. Any error prints one line
@@ -462,6 +463,78 @@ def plot_tornado(args):
     save_figure(figure, args.output, args.title or f"Sensitivity: {os.path.basename(args.summary)}")
 
 
+# The columns of an optimization's history.csv (study/optimize.cpp) around the variables
+# and metrics.
+HISTORY_FIRST = ["evaluation", "run", "start"]
+HISTORY_LAST = ["objective", "violation", "feasible", "best_so_far", "wall_time", "source", "case"]
+
+
+def plot_convergence(args):
+    """An optimization's history: the objective of each evaluation (filled: feasible,
+    open: infeasible, x: failed, drawn at the top) and each run's best feasible so far;
+    below it, the largest constraint violation of each evaluation when any is violated."""
+    path = os.path.join(args.folder, "history.csv")
+    rows = read_summary(path)
+    if not rows or rows[0][:3] != HISTORY_FIRST or rows[0][-len(HISTORY_LAST):] != HISTORY_LAST:
+        raise PlotError(f"{path}: not the history of `hpsim optimize` (expected the header "
+                        f"'{','.join(HISTORY_FIRST)},...,{','.join(HISTORY_LAST)}')")
+    header = rows[0]
+    column = {name: i for i, name in enumerate(header)}
+    data = rows[1:]
+    if not data:
+        raise PlotError(f"{path}: no evaluations")
+    for line, row in enumerate(data, start=2):
+        if len(row) != len(header):
+            raise PlotError(f"{path}:{line}: {len(row)} fields, header has {len(header)}")
+
+    def values(name):
+        return [math.nan if row[column[name]] == "" else number(row[column[name]], path, line)
+                for line, row in enumerate(data, start=2)]
+
+    # The objective's own column: the metric whose every value the objective column repeats.
+    objective_index = column["objective"]
+    name = next((header[i] for i in range(3, objective_index)
+                 if all(row[i] == row[objective_index] for row in data)), "objective")
+    unit = read_units(path).get("objective", "")
+    unit = "" if unit == "1" else unit
+    evaluation, objective, best, violation = (values(n) for n in ("evaluation", "objective", "best_so_far", "violation"))
+    status = [row[column["feasible"]] for row in data]
+    runs = [row[column["run"]] for row in data]
+    constrained = any(v > 0 for v in violation if not math.isnan(v))
+    figure, axes = subplot_grid(2 if constrained else 1, width=9.0, height=3.2)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    finite = [v for v in objective if not math.isnan(v)]
+    top = max(finite) if finite else 1.0
+    for count, run in enumerate(dict.fromkeys(runs)):
+        color = colors[count % len(colors)]
+        mine = [i for i, r in enumerate(runs) if r == run]
+        for kind, style in (("yes", {}), ("no", {"markerfacecolor": "none"})):
+            chosen = [i for i in mine if status[i] == kind]
+            axes[0].plot([evaluation[i] for i in chosen], [objective[i] for i in chosen], "o",
+                         color=color, markersize=4, **style)
+        gone = [i for i in mine if status[i] == "failed"]
+        if gone:
+            axes[0].plot([evaluation[i] for i in gone], [top] * len(gone), "x", color="red", markersize=6)
+        line, = axes[0].plot([evaluation[i] for i in mine], [best[i] for i in mine], "-",
+                             drawstyle="steps-post", color=color, label=f"run {run}: best feasible so far")
+        line.set_gid(f"convergence|best|{run}")
+        if constrained:
+            axes[1].plot([evaluation[i] for i in mine], [violation[i] for i in mine], "o-",
+                         color=color, markersize=3, label=f"run {run}")
+    axes[0].set_ylabel(labelled(name, unit))
+    axes[0].set_title(f"{name} per evaluation (filled: feasible, open: infeasible, x: failed)")
+    axes[0].legend(fontsize=8)
+    axes[0].grid(True, alpha=0.3)
+    if constrained:
+        axes[1].set_ylabel("largest violation\n(fraction of the limit)")
+        axes[1].axhline(0.0, color="black", linewidth=0.8)
+        axes[1].set_title("constraint violation per evaluation")
+        axes[1].grid(True, alpha=0.3)
+    axes[-1].set_xlabel("evaluation")
+    save_figure(figure, args.output,
+                args.title or f"Convergence: {os.path.basename(os.path.normpath(args.folder))}")
+
+
 def finish_axes(axes):
     for axis in axes:
         axis.grid(True, alpha=0.3)
@@ -524,11 +597,19 @@ def build_parser():
     sub.add_argument("--relative", action="store_true",
                      help="changes in %% of the baseline instead of the metric's values")
     sub.set_defaults(run=plot_tornado)
+
+    sub = kinds.add_parser("convergence", help="objective and constraint violation per evaluation of `hpsim optimize`")
+    sub.add_argument("folder", metavar="DIR", help="the results folder of `hpsim optimize` (its history.csv)")
+    sub.add_argument("-o", "--output", metavar="FIG", help="output figure (.png or .svg; default: DIR/convergence.png)")
+    sub.add_argument("--title", help="figure title")
+    sub.set_defaults(run=plot_convergence)
     return parser
 
 
 def validate(args):
     """Option checks argparse cannot express; run before reading any data."""
+    if args.kind == "convergence" and args.output is None:
+        args.output = os.path.join(args.folder, "convergence.png")
     check_output(args.output)
     flags = {"start": "--from", "end": "--to", "fmax": "--fmax", "period": "--period"}
     for option, flag in flags.items():
