@@ -1,6 +1,7 @@
 #include "study/case_metrics.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "framework/analysis/comfort.hpp"
+#include "framework/core/suggest.hpp"
 
 namespace hpsim::study_detail {
 
@@ -18,10 +20,10 @@ int column_of(const Model& model, const std::string& name) {
   for (std::size_t i = 0; i < model.outputs.size(); ++i) {
     if (model.outputs[i].name == name) return static_cast<int>(i);
   }
-  std::string known;
-  for (const Output& output : model.outputs) known += (known.empty() ? "" : ", ") + output.name;
-  throw std::runtime_error(
-      fmt::format("the model records no output '{}' (outputs: {})", name, known));
+  std::vector<std::string> known;
+  for (const Output& output : model.outputs) known.push_back(output.name);
+  throw std::runtime_error(fmt::format("the model records no output '{}'{} (outputs: {})", name,
+                                       did_you_mean(name, known), fmt::join(known, ", ")));
 }
 
 bool is_loop(const std::string& statistic) { return statistic.starts_with("loop_"); }

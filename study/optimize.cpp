@@ -158,6 +158,7 @@ class CaseCache {
                       [first] {
                         CaseOutcome outcome = first.get();
                         outcome.source = "again";
+                        outcome.seconds = 0.0;  // it cost nothing this time
                         return outcome;
                       })
         .share();
@@ -602,6 +603,7 @@ class Optimizer {
     }
     state.points.push_back(point);
     state.run->evaluations.push_back(std::move(evaluation));
+    report();
     return state.run->evaluations.back();
   }
 
@@ -1022,10 +1024,11 @@ int run_optimize(const OptimizeOptions& options) {
           const std::string unit =
               opt.objective < optimizer.units_.size() ? optimizer.units_[opt.objective] : "";
           std::cout << fmt::format(
-              "{}: {} evaluations in {} runs; best feasible {} = {:.6g} {} ({} better than the "
+              "{}: {} evaluations in {} run{}; best feasible {} = {:.6g} {} ({} better than the "
               "baseline's {:.6g}) -> {}/best.yaml, {}/history.csv, {}/summary.md\n",
-              study.name, results.history.size(), runs.size(), study.metrics[opt.objective].name,
-              results.best->objective(opt), unit == "1" ? "" : unit,
+              study.name, results.history.size(), runs.size(), runs.size() == 1 ? "" : "s",
+              study.metrics[opt.objective].name, results.best->objective(opt),
+              unit == "1" ? "" : unit,
               percent(baseline.objective(opt), results.best->objective(opt), opt.maximize),
               baseline.objective(opt), directory, directory, directory);
         }

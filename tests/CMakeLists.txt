@@ -84,3 +84,17 @@ add_test(NAME Progress.ARunShowsItsProgressOnATerminalOnly
 add_test(NAME Progress.ABatchShowsItsProgressOnATerminalOnly
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_batch_progress.py
                  $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})
+# hpsim optimize end to end: closed-form optima, bit-identical --resume, -j and MPI ranks,
+# failed evaluations, the output files, located errors, the convergence plot.
+add_test(NAME Optimize.ClosedFormOptimaResumeErrorsAndOutputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/optimize/test_optimize.sh $<TARGET_FILE:hpsim_cli>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(Optimize.ClosedFormOptimaResumeErrorsAndOutputs PROPERTIES TIMEOUT 600)
+if(HPSIM_SANITIZE)
+  set_tests_properties(Optimize.ClosedFormOptimaResumeErrorsAndOutputs PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+# The progress line of `hpsim optimize`: on a pseudo-terminal only, cleared at the end.
+add_test(NAME Progress.AnOptimizationShowsItsProgressOnATerminalOnly
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress/test_optimize_progress.py
+                 $<TARGET_FILE:hpsim_cli> ${CMAKE_SOURCE_DIR})

@@ -608,8 +608,12 @@ def build_parser():
 
 def validate(args):
     """Option checks argparse cannot express; run before reading any data."""
-    if args.kind == "convergence" and args.output is None:
-        args.output = os.path.join(args.folder, "convergence.png")
+    if args.kind == "convergence":
+        if not os.path.isfile(os.path.join(args.folder, "history.csv")):
+            raise PlotError(f"'{args.folder}' holds no history.csv: give the results folder of "
+                            "`hpsim optimize`")
+        if args.output is None:
+            args.output = os.path.join(args.folder, "convergence.png")
     check_output(args.output)
     flags = {"start": "--from", "end": "--to", "fmax": "--fmax", "period": "--period"}
     for option, flag in flags.items():

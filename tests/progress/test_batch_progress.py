@@ -37,7 +37,8 @@ def main():
         if failed_line < 0 or not text[:failed_line].endswith("\r\x1b[K"):
             failures.append("on a terminal: a failed case's line does not clear the bar first")
         summary = text.find("failing_study: 6 cases, 4 failed")
-        if summary < 0 or not text[:summary].endswith("\r\x1b[K"):
+        last_drawn = text.rfind("\r\x1b[Khpsim: [", 0, max(summary, 0))
+        if summary < 0 or text.find("\r\x1b[K", last_drawn + 1, summary) < 0:
             failures.append(f"on a terminal: the bar is not cleared before the summary: {text[-300:]!r}")
         if "done: good" in text:
             failures.append("on a terminal: per-case done lines under the bar")
