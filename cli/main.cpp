@@ -938,6 +938,8 @@ int main(int argc, char** argv) {
                      "optimization goes on to the same optimum)");
   optimize->add_flag("--strict", optimize_options.strict,
                      "a variable leaving its physical range fails its case (infeasible)");
+  add_whole_number_option(optimize, "--max-evaluations", optimize_options.max_evaluations, 1,
+                          1000000, "evaluations per local optimization (default: the study's)");
   std::string optimize_max_wall;
   optimize->add_option("--max-wall", optimize_max_wall, "wall-time limit per case, e.g. '10 min'");
   optimize->add_flag("-q,--quiet", optimize_options.quiet,

@@ -282,11 +282,9 @@ class Optimizer {
   }
 
   std::vector<LocalRun>& runs() { return runs_; }
-  const Optimization& optimization() const { return opt_; }
-  const std::vector<std::size_t>& continuous() const { return continuous_; }
 
-  // The runs of this rank (every size-th), on `jobs` threads, then (rank 0) the others'
-  // read back from their folders. Returns the baseline's evaluation.
+  // The runs of this rank (every size-th), their cases `jobs` at a time, and (rank 0) the
+  // baseline beside them. Returns the baseline's evaluation (rank 0).
   Evaluation run(int jobs, int ranks, bool resume) {
     WorkerPool pool(jobs);
     CaseCache cache(study_, directory_, resume ? Reuse::kComplete : Reuse::kNone, pool);
@@ -581,7 +579,8 @@ class Optimizer {
     Overrides overrides = study_.variants.front().overrides;
     std::string key;
     for (std::size_t v = 0; v < texts.size(); ++v) {
-      overrides.emplace_back(opt_.variables[v].name, texts[v]);
+      for (const std::string& parameter : opt_.variables[v].parameters)
+        overrides.emplace_back(parameter, texts[v]);
     }
     for (const auto& [parameter, value] : overrides) key += parameter + "=" + value + "\n";
     Evaluation evaluation =
@@ -834,7 +833,9 @@ std::string summary_markdown(const Study& study, const Optimizer& optimizer,
                              const Evaluation& baseline, const std::vector<std::string>& units) {
   const Optimization& opt = study.optimization;
   const Evaluation* best = results.best;
-  const LocalRun* best_run = best == nullptr ? nullptr : &runs[best->run];
+  // The optimum's run, or the first when none is feasible.
+  const LocalRun* best_run =
+      best != nullptr ? &runs[best->run] : (runs.empty() ? nullptr : &runs.front());
   const Evaluation* start = best_run == nullptr || best_run->evaluations.empty()
                                 ? nullptr
                                 : &best_run->evaluations.front();
@@ -897,6 +898,10 @@ std::string summary_markdown(const Study& study, const Optimizer& optimizer,
                       metric_cell(best == nullptr ? kNaN : best->metrics[constraint.metric], unit),
                       best == nullptr ? "n/a" : (active ? "yes" : "no"));
     }
+    if (baseline.ok) {
+      md += fmt::format("\nThe baseline is {} (largest violation {:.3g} % of its limit).\n",
+                        baseline.feasible ? "feasible" : "infeasible", 100.0 * baseline.violation);
+    }
   }
   md +=
       "\n## Runs\n\n| run | start | evaluations | failed | best feasible | NLopt |\n"
@@ -942,8 +947,10 @@ std::string best_yaml(const Study& study, const Results& results,
   for (const auto& [name, value] : study.variants.front().overrides)
     yaml += fmt::format("{}: {}\n", name, quoted(value));
   yaml += "# The variables:\n";
-  for (std::size_t v = 0; v < opt.variables.size(); ++v)
-    yaml += fmt::format("{}: {}\n", opt.variables[v].name, quoted(best.texts[v]));
+  for (std::size_t v = 0; v < opt.variables.size(); ++v) {
+    for (const std::string& parameter : opt.variables[v].parameters)
+      yaml += fmt::format("{}: {}\n", parameter, quoted(best.texts[v]));
+  }
   return yaml;
 }
 
@@ -981,6 +988,7 @@ int run_optimize(const OptimizeOptions& options) {
         options.study));
   }
   if (options.max_wall > 0.0) study.max_wall = options.max_wall;
+  if (options.max_evaluations > 0) study.optimization.max_evaluations = options.max_evaluations;
   study.strict = options.strict;
   const std::string directory =
       options.output_directory.empty() ? study.name + "_results" : options.output_directory;

@@ -34,6 +34,7 @@ struct OptimizeOptions {
   double max_wall = 0.0;         // s per case; 0: the study's setting or none
   bool strict = false;           // a physical-range violation fails its case
   bool quiet = false;            // no line per local optimization, no closing line
+  int max_evaluations = 0;       // per local optimization; 0: the study's
   // Called a few times a second, after each evaluation and once at the end; never from two
   // threads at once, nor at once with `on_message`.
   std::function<void(const OptimizeProgress&)> on_progress;

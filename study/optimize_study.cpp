@@ -64,7 +64,8 @@ const NloptAlgorithm* find_nlopt_algorithm(const std::string& name) {
 
 namespace {
 
-const std::set<std::string> kVariableKeys = {"min", "max", "start", "scale", "integer", "choice"};
+const std::set<std::string> kVariableKeys = {"min",     "max",    "start", "scale",
+                                             "integer", "choice", "set"};
 const std::set<std::string> kAlgorithmKeys = {"name",     "max_evaluations",     "xtol_rel",
                                               "ftol_rel", "initial_step",        "local",
                                               "seed",     "constraint_tolerance"};
@@ -169,7 +170,39 @@ void choose_unit(const std::string& text, const Dimension& dimension, DesignVari
 struct VariableEntry {
   YAML::Node key, value;
   DesignVariable variable;
+  std::vector<YAML::Node> parameter_nodes;  // where each of variable.parameters is named
 };
+
+// `set: [names...]`: the `--set` names a variable sets together (the eight corners of a
+// truck), or the variable's own name.
+void read_parameters(const std::string& path, VariableEntry& entry) {
+  DesignVariable& variable = entry.variable;
+  const YAML::Node set = entry.value.IsMap() ? entry.value["set"] : YAML::Node();
+  if (!set) {
+    variable.parameters = {variable.name};
+    entry.parameter_nodes = {entry.key};
+    return;
+  }
+  std::vector<YAML::Node> names;
+  if (set.IsSequence()) {
+    for (const YAML::Node& name : set) names.push_back(name);
+  } else {
+    names.push_back(set);
+  }
+  if (names.empty()) fail(path, set, fmt::format("variable '{}': 'set:' is empty", variable.name));
+  for (const YAML::Node& node : names) {
+    const std::string name = scalar(path, node, "a 'set:' name");
+    for (std::size_t earlier = 0; earlier < variable.parameters.size(); ++earlier) {
+      if (variable.parameters[earlier] == name) {
+        fail(path, node,
+             fmt::format("variable '{}': 'set:' names '{}' twice (first at {})", variable.name,
+                         name, located(path, entry.parameter_nodes[earlier]).to_string()));
+      }
+    }
+    variable.parameters.push_back(name);
+    entry.parameter_nodes.push_back(node);
+  }
+}
 
 VariableEntry read_variable(const std::string& path, const YAML::Node& key,
                             const YAML::Node& value) {
@@ -311,17 +344,21 @@ void probe(const std::string& path, const YAML::Node& at, const Study& study,
 Overrides start_overrides(const Study& study) {
   Overrides overrides = study.variants.front().overrides;
   for (const DesignVariable& variable : study.optimization.variables) {
-    overrides.emplace_back(variable.name, variable.continuous() ? variable.text(variable.start)
-                                                                : variable.values.front());
+    for (const std::string& parameter : variable.parameters) {
+      overrides.emplace_back(parameter, variable.continuous() ? variable.text(variable.start)
+                                                              : variable.values.front());
+    }
   }
   return overrides;
 }
 
-Overrides with_value(const Overrides& overrides, const std::string& name,
+Overrides with_value(const Overrides& overrides, const DesignVariable& variable,
                      const std::string& value) {
   Overrides changed = overrides;
   for (auto& [key, text] : changed) {
-    if (key == name) text = value;
+    if (std::find(variable.parameters.begin(), variable.parameters.end(), key) !=
+        variable.parameters.end())
+      text = value;
   }
   return changed;
 }
@@ -480,7 +517,9 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
   std::vector<std::string> names;
   for (auto it = variables.begin(); it != variables.end(); ++it) {
     entries.push_back(read_variable(path, it->first, it->second));
-    names.push_back(entries.back().variable.name);
+    read_parameters(path, entries.back());
+    const std::vector<std::string>& parameters = entries.back().variable.parameters;
+    names.insert(names.end(), parameters.begin(), parameters.end());
   }
   if (const YAML::Node robust = root["robust"]) {
     if (!robust.IsMap() || !robust["repeats"] || robust.size() != 1) {
@@ -508,15 +547,38 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
          fmt::format("the model does not load{}: {}",
                      baseline.overrides.empty() ? "" : " with the study's 'set:'", error.what()));
   }
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (!lookups[i].found) {
-      fail(path, entries[i].key,
-           fmt::format("unknown variable '{}': {}", names[i],
-                       unknown_parameter_message(model_path, options, names[i])));
+  std::size_t next = 0;
+  for (VariableEntry& entry : entries) {
+    const ParameterLookup& first = lookups[next];
+    for (std::size_t p = 0; p < entry.variable.parameters.size(); ++p, ++next) {
+      const std::string& name = entry.variable.parameters[p];
+      if (!lookups[next].found) {
+        fail(path, entry.parameter_nodes[p],
+             fmt::format("unknown variable '{}': {}", name,
+                         unknown_parameter_message(model_path, options, name)));
+      }
+      const bool same = lookups[next].value && first.value
+                            ? lookups[next].value->value == first.value->value &&
+                                  lookups[next].value->dimension == first.value->dimension
+                            : lookups[next].text == first.text;
+      if (!same && !(entry.value["start"] || !entry.variable.continuous())) {
+        fail(path, entry.parameter_nodes[p],
+             fmt::format("variable '{}': the model gives '{}' the value {}, and '{}' {}: give "
+                         "'start:'",
+                         entry.variable.name, entry.variable.parameters.front(), first.text, name,
+                         lookups[next].text));
+      }
+      if (entry.variable.continuous() && lookups[next].value && first.value &&
+          lookups[next].value->dimension != first.value->dimension) {
+        fail(path, entry.parameter_nodes[p],
+             fmt::format("variable '{}': '{}' is in {}, and '{}' in {}", entry.variable.name,
+                         entry.variable.parameters.front(), first.value->dimension.name(), name,
+                         lookups[next].value->dimension.name()));
+      }
     }
-    entries[i].variable.model_text = lookups[i].text;
-    if (entries[i].variable.continuous()) read_bounds(path, entries[i], lookups[i]);
-    optimization.variables.push_back(entries[i].variable);
+    entry.variable.model_text = first.text;
+    if (entry.variable.continuous()) read_bounds(path, entry, first);
+    optimization.variables.push_back(entry.variable);
   }
   if (!study.repeats.first.empty() && !lookups.back().found) {
     fail(path, root["robust"]["repeats"],
@@ -638,17 +700,17 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
     const DesignVariable& variable = optimization.variables[i];
     if (variable.continuous()) {
       probe(path, entries[i].value["min"], study,
-            with_value(start, variable.name, variable.text(variable.min)),
+            with_value(start, variable, variable.text(variable.min)),
             fmt::format("'{}' at its min {}", variable.name, variable.text(variable.min)));
       probe(path, entries[i].value["max"], study,
-            with_value(start, variable.name, variable.text(variable.max)),
+            with_value(start, variable, variable.text(variable.max)),
             fmt::format("'{}' at its max {}", variable.name, variable.text(variable.max)));
       continue;
     }
     const YAML::Node listed = entries[i].value["choice"];
     for (std::size_t v = 0; v < variable.values.size(); ++v) {
       probe(path, listed ? listed[v] : entries[i].value, study,
-            with_value(start, variable.name, variable.values[v]),
+            with_value(start, variable, variable.values[v]),
             fmt::format("'{}' = {}", variable.name, variable.values[v]));
     }
   }

@@ -44,7 +44,8 @@ enum class StudyKind { kComparison, kSensitivity, kOptimize };
 // A design variable of an optimization study: a `--set` name, continuous between `min`
 // and `max` (linearly or logarithmically scaled for the optimizer), or enumerated.
 struct DesignVariable {
-  std::string name;
+  std::string name;                          // as the study file names it: a column of history.csv
+  std::vector<std::string> parameters;       // the `--set` names it sets together (default: name)
   double min = 0.0, max = 0.0, start = 0.0;  // SI
   bool log_scale = false;
   std::string unit;         // the study file's unit of min ("MPa"); "" for a plain number

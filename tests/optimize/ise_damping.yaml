@@ -1,9 +1,10 @@
 # The damping that minimizes the integral of the squared free response of a mass on a
-# spring, x'' + 2 zeta wn x' + wn^2 x = 0 from x(0) = x0: ISE = x0^2 (1 + 4 zeta^2) / (4 zeta wn),
-# least at zeta = 1/2 (the ISE criterion of a second-order system; Ogata, Modern Control
-# Engineering, 5th ed., Sec. 5-? and Example "ISE"). With m = 1 kg and k = 100 N/m
-# (wn = 10 rad/s), c = 2 zeta wn m = 10 N*s/m. Over t_end = 5 s the response has decayed
-# to e^-25 of x0 near the optimum: rms(x)^2 * t_end is the ISE.
+# spring, x'' + 2 zeta wn x' + wn^2 x = 0 from x(0) = x0, x'(0) = 0. The Lyapunov equation
+# A^T P + P A = -diag(1, 0) gives ISE = P11 x0^2 = x0^2 (1 + 4 zeta^2) / (4 zeta wn), least
+# at zeta = 1/2: the ISE performance index of a second-order system (Dorf & Bishop, Modern
+# Control Systems, Sec. 5.9 "Performance indices"). With m = 1 kg and k = 100 N/m
+# (wn = 10 rad/s), c = 2 zeta wn m = 10 N*s/m. Over t_end = 5 s the response decays to
+# e^-25 of x0 near the optimum, and the samples are 1 ms apart: rms(x)^2 t_end is the ISE.
 study: ise_damping
 kind: optimize
 model: ../../models/basics/mass_spring_damper.yaml

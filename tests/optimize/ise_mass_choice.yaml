@@ -1,4 +1,4 @@
-# ise_damping_undershoot.yaml over three masses (an enumerated variable: an outer loop of
+# models/studies/optimize_damping.yaml over three masses (an enumerated variable: an outer loop of
 # local optimizations), two starts each. At the undershoot limit zeta = 0.690106 for every
 # mass, c = 2 zeta sqrt(k m), and the ISE x0^2 (1 + 4 zeta^2) / (4 zeta wn) grows with
 # sqrt(m): the lightest mass, 1 kg with c = 13.80212 N*s/m, is the optimum.

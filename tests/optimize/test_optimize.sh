@@ -21,8 +21,9 @@ within() {  # VALUE EXPECTED RELATIVE: |value - expected| <= relative * expected
 check "ISE optimum runs" "$hpsim" optimize "$here/ise_damping.yaml" -o "$work/ise" -j 2
 c=$(best_value "$work/ise" c)
 check "ISE optimum c = $c N*s/m within 1 % of 10 (zeta = 1/2)" within "$c" 10 0.01
-# With the undershoot limited to 5 %: zeta = 0.690106, c = 13.80212 N*s/m, the limit active.
-check "constrained optimum runs" "$hpsim" optimize "$here/ise_damping_undershoot.yaml" -o "$work/under" -j 2
+# With the undershoot limited to 5 % (models/studies/optimize_damping.yaml): zeta = 0.690106,
+# c = 13.80212 N*s/m, the limit active.
+check "constrained optimum runs" "$hpsim" optimize "$source_dir/models/studies/optimize_damping.yaml" -o "$work/under" -j 2
 cp "$work/last.log" "$work/under.log"
 c=$(best_value "$work/under" c)
 check "constrained optimum c = $c N*s/m within 1 % of 13.80212 (zeta = 0.690106)" within "$c" 13.80212 0.01
@@ -68,7 +69,7 @@ refuses "a set file value that is a list is refused, located" "bad_set.yaml:1:4:
 cp -r "$work/under" "$work/resumed"
 rm "$work/resumed/best.yaml" "$work/resumed/history.csv" "$work/resumed/summary.md"
 tail -n +10 "$history" | cut -d, -f13 | while read -r name; do rm -rf "$work/resumed/cases/$name"; done
-check "--resume after the interruption" "$hpsim" optimize "$here/ise_damping_undershoot.yaml" -o "$work/resumed" --resume -j 2
+check "--resume after the interruption" "$hpsim" optimize "$source_dir/models/studies/optimize_damping.yaml" -o "$work/resumed" --resume -j 2
 check "--resume: the same best.yaml" cmp "$work/under/best.yaml" "$work/resumed/best.yaml"
 check "--resume: the same history (but wall times and sources)" \
   bash -c "diff <(cut -d, -f1-10,13 '$history') <(cut -d, -f1-10,13 '$work/resumed/history.csv')"
