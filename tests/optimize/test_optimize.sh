@@ -63,6 +63,15 @@ printf 'c: [1, 2]\n' > "$work/bad_set.yaml"
 refuses "a set file value that is a list is refused, located" "bad_set.yaml:1:4: the value of 'c' must be a single value" \
   "$hpsim" run "$msd" --set-file "$work/bad_set.yaml" -o "$work/bad.csv"
 
+# A variable under a label sets its `set:` parameters together: best.yaml names each.
+sed -e 's/^  c: {\(.*\)}$/  damping: {\1, set: [c]}/' -e 's/^study: .*/study: labelled/' \
+  "$source_dir/models/studies/optimize_damping.yaml" > "$work/labelled.yaml"
+sed -i "s|model: ../basics/|model: $source_dir/models/basics/|" "$work/labelled.yaml"
+check "a labelled variable" "$hpsim" optimize "$work/labelled.yaml" -o "$work/labelled" -q
+check "... best.yaml sets its parameter, the same optimum" \
+  bash -c "grep -q '^c: ' '$work/labelled/best.yaml' && test \"\$(grep '^c: ' '$work/labelled/best.yaml')\" = \"\$(grep '^c: ' '$work/under/best.yaml')\""
+check "... history.csv heads its column with the label" bash -c "head -n 1 '$work/labelled/history.csv' | grep -q '^evaluation,run,start,damping,'"
+
 # --resume after an interruption (the later case folders gone) reaches the same optimum bit
 # for bit, reusing every finished evaluation; so do -j 1 and MPI ranks, over enumerated values
 # (the mass, an outer loop) and two starts each.
@@ -190,6 +199,20 @@ algorithm: {name: cobila}
 YAML
 refuses "a misspelt algorithm" "typo.yaml:6:19: unknown algorithm 'cobila' (did you mean 'cobyla'?)" \
   "$hpsim" optimize "$work/typo.yaml" -o "$work/e"
+study set_twice <<'YAML'
+variables:
+  damping: {min: 1 N*s/m, max: 40 N*s/m, start: 2 N*s/m, set: [c, damper.damping, c]}
+objective: {output: x}
+YAML
+refuses "a variable's set: naming a parameter twice" "set_twice.yaml:4:83: variable 'damping': 'set:' names 'c' twice (first at" \
+  "$hpsim" optimize "$work/set_twice.yaml" -o "$work/e"
+study set_unknown <<'YAML'
+variables:
+  damping: {min: 1 N*s/m, max: 40 N*s/m, start: 2 N*s/m, set: [c, damper.dampin]}
+objective: {output: x}
+YAML
+refuses "an unknown parameter in a variable's set:, located at it" "set_unknown.yaml:4:67: unknown variable 'damper.dampin'" \
+  "$hpsim" optimize "$work/set_unknown.yaml" -o "$work/e"
 refuses "batch refuses an optimization study" "is an optimization study (kind: optimize): run it with \`hpsim optimize" \
   "$hpsim" batch "$here/ise_damping.yaml" -o "$work/e"
 refuses "optimize refuses a comparison study" "is not an optimization study" \
