@@ -40,6 +40,20 @@ acc_rms,m/s^2,gas,"0.2 L","0.18 L","0.22 L",2,n/a,2.05,n/a,0.05,n/a,2.5,n/a,n/a
 travel_rms,m,orifice,3 mm,2.7 mm,3.3 mm,0.015,0.016,0.014,0.001,-0.001,6.667,-6.667,0.002,13.33
 CSV
 printf 'metric,unit,parameter,nominal,low,high,baseline,value_low,value_high,change_low,change_high,change_low_pct,change_high_pct,swing,swing_pct\nm,1,p,1,0.9,1.1,2,2,2,x,0,0,0,0,0\n' > "$work/bad_sensitivity.csv"
+# An optimization's results folder as `hpsim optimize` writes it: two runs, a failed and
+# an infeasible evaluation, the best feasible so far of each run.
+mkdir -p "$work/optimization"
+cat > "$work/optimization/history.csv" <<'CSV'
+evaluation,run,start,c,x_rms,x_min,objective,violation,feasible,best_so_far,wall_time,source,case
+1,1,0,2,0.0023,-0.0073,0.0023,13.6,no,,0.01,run,x_1
+2,1,0,8,0.0015,-0.0004,0.0015,0,yes,0.0015,0.01,run,x_2
+3,1,0,12,,,,,failed,0.0015,0.01,run,x_3
+4,1,0,10,0.0014,-0.0005,0.0014,0,yes,0.0014,0.01,run,x_4
+5,2,1,20,0.0016,-0.0002,0.0016,0,yes,0.0016,0.01,run,x_5
+6,2,1,15,0.00145,-0.0003,0.00145,0,yes,0.00145,0.01,kept,x_6
+CSV
+printf 'name,unit\nc,N*s/m\nx_rms,m\nx_min,m\nobjective,m\nviolation,1\nbest_so_far,m\nwall_time,s\n' > "$work/optimization/history.units.csv"
+mkdir -p "$work/not_optimization" && cp "$work/summary.csv" "$work/not_optimization/history.csv"
 # Guard the generators: a flat signal would still make a "valid" (blank) figure.
 for f in sine damped loop; do
   if awk -F, 'NR > 1 && ($2 > 0.005 || $2 < -0.005) { found = 1 } END { exit !found }' "$work/$f.csv"; then
@@ -157,6 +171,25 @@ expect_error "tornado: unknown metric" tornado "$work/sensitivity.csv" --metrics
 if grep -q 'available: acc_rms, travel_rms' "$work/stderr"; then pass; else fail "tornado: metrics not listed"; fi
 expect_error "tornado: non-numeric value" tornado "$work/bad_sensitivity.csv" -o "$e"
 expect_error "tornado: --top 0" tornado "$work/sensitivity.csv" --top 0 -o "$e"
+expect_figure "convergence.png" convergence "$work/optimization"
+expect_figure "convergence.svg" convergence "$work/optimization" --title "Two runs"
+# Each run's best feasible so far, read back from the SVG: one line per run, never rising.
+if "$python" - "$work/out/convergence.svg" <<'PY' 2> "$work/stderr"; then pass; else fail "convergence lines: $(cat "$work/stderr")"; fi
+import re, sys, xml.etree.ElementTree as tree
+lines = {}
+for element in tree.parse(sys.argv[1]).iter():
+    gid = element.get("id", "")
+    if gid.startswith("convergence|best|"):
+        d = next(p.get("d") for p in element.iter() if p.get("d"))
+        numbers = [float(v) for v in re.findall(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", d)]
+        lines[gid.split("|")[2]] = numbers[1::2]
+assert sorted(lines) == ["1", "2"], f"lines {sorted(lines)}"
+for run, ys in lines.items():  # SVG y grows downwards: a falling objective has growing y
+    assert all(b >= a - 1e-6 for a, b in zip(ys, ys[1:])), f"run {run}: best so far rises: {ys}"
+PY
+"$python" "$plot" convergence "$work/optimization" 2> "$work/stderr" && test -s "$work/optimization/convergence.png" && pass || fail "convergence: no default DIR/convergence.png"
+expect_error "convergence of a folder without history.csv" convergence "$work/err"
+expect_error "convergence of another CSV named history.csv" convergence "$work/not_optimization" -o "$e"
 expect_error "missing directory" time "$work/sine.csv" --outputs x -o "$work/err/no/such/fig.png"
 
 echo "$passed passed, $failed failed"
