@@ -993,8 +993,9 @@ int main(int argc, char** argv) {
   identify->add_option("--save", identify_options.save, "write the model to this file (YAML)");
 
   std::vector<std::string> plot_arguments;
-  CLI::App* plot = app.add_subcommand(
-      "plot", "figures (PNG/SVG): time, spectrum, loop, bars, tornado; see `hpsim plot --help`");
+  CLI::App* plot = app.add_subcommand("plot",
+                                      "figures (PNG/SVG): time, spectrum, loop, bars, tornado, "
+                                      "convergence; see `hpsim plot --help`");
   plot->prefix_command();
   plot->allow_extras();
 

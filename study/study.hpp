@@ -5,7 +5,10 @@
 // repeats (runs averaged together, e.g. over seeds), and the metrics to compute from
 // recorded outputs. A sensitivity study (`kind: sensitivity`) names one model and the
 // parameters to change one at a time to a low and a high value around it; its cases are
-// variants too (the baseline, then each parameter's low and high side). Each case runs
+// variants too (the baseline, then each parameter's low and high side). An optimization
+// study (`kind: optimize`) names one model, the variables to tune with their bounds, an
+// objective, constraints and an NLopt algorithm; its cases are the points the algorithm
+// asks for (study/optimize.hpp). Each case runs
 // into its own folder; the summary is built from those folders only, so a study split
 // across threads, MPI ranks or job-array shards gives the same bytes. See docs/studies.md.
 #pragma once
