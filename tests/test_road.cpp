@@ -426,3 +426,31 @@ TEST(Road, APlankLongerThanItsEdgesIsRequired) {
 
 }  // namespace
 }  // namespace hpsim
+
+namespace hpsim {
+namespace {
+
+// `road_class: A` is ISO 8608's class A, a word, not one ampere; with the same seed a class-A
+// road is the class-C road scaled by sqrt(Gq_A / Gq_C) = sqrt(16e-6 / 256e-6) = 1/4.
+TEST(Road, AClassNamedLikeAUnitIsTheClassAndScalesTheProfile) {
+  const std::string netlist = R"(
+parameters: {road_class: CLASS}
+components:
+  road: {type: vehicle.road, kind: iso8608, class: $road_class, seed: 3}
+outputs: {y: road.y}
+simulation: {t_end: 2 s, output_interval: 10 ms}
+)";
+  auto with_class = [&](const std::string& road_class) {
+    std::string text = netlist;
+    text.replace(text.find("CLASS"), 5, road_class);
+    return testing::simulate_text(text).column("y");
+  };
+  const std::vector<double> class_a = with_class("A"), class_c = with_class("C");
+  ASSERT_EQ(class_a.size(), class_c.size());
+  EXPECT_GT(max_abs(class_c), 1e-3);
+  for (std::size_t i = 0; i < class_a.size(); ++i)
+    EXPECT_NEAR(class_a[i], 0.25 * class_c[i], 1e-12) << "row " << i;
+}
+
+}  // namespace
+}  // namespace hpsim

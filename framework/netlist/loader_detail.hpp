@@ -61,8 +61,9 @@ inline void stop_if_interrupted(const std::string& file) {
   if (interruption_signal() != 0) throw_if_interrupted("while loading " + file);
 }
 
-// True for a bare word that is neither a unit, a function nor a constant: the value of
-// a choice or text parameter, passed through model parameters as `$name`.
+// True for a bare word other than a constant (`pi`, `g_n`): the value of a choice or text
+// parameter, passed through model parameters as `$name`. A unit symbol alone ("A", "m")
+// is a word as well; a quantity has a number.
 bool is_word(const std::string& text);
 
 // --- The state of a load ---

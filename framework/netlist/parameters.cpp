@@ -36,8 +36,9 @@ std::vector<std::string> referenced_parameters(const std::string& text) {
 
 bool is_word(const std::string& text) {
   static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
-  return std::regex_match(text, identifier) && !find_unit_symbol(text) && text != "pi" &&
-         text != "g_n";
+  // A unit alone is a word too: `road_class: A` is ISO 8608's class A, not one ampere; a
+  // quantity has a number ("1 A").
+  return std::regex_match(text, identifier) && text != "pi" && text != "g_n";
 }
 
 std::optional<Quantity> ModelParameters::get(std::string_view name) {
