@@ -84,17 +84,35 @@ double loop_value(const std::string& statistic, const DamperLoopMetrics& loop) {
 
 }  // namespace
 
+const std::vector<std::string>& statistic_names() {
+  static const std::vector<std::string> names = {"rms",
+                                                 "mean",
+                                                 "min",
+                                                 "max",
+                                                 "peak_to_peak",
+                                                 "absmax",
+                                                 "crest_factor",
+                                                 "p50",
+                                                 "p90",
+                                                 "p95",
+                                                 "p99",
+                                                 "wk_rms",
+                                                 "wd_rms",
+                                                 "wk_vdv",
+                                                 "wd_vdv",
+                                                 "loop_energy",
+                                                 "loop_force_mode1",
+                                                 "loop_force_mode2",
+                                                 "loop_force_mode3",
+                                                 "loop_force_mode4",
+                                                 "loop_hysteresis_rebound",
+                                                 "loop_hysteresis_compression"};
+  return names;
+}
+
 bool computes_statistic(const std::string& statistic) {
-  static const std::set<std::string> plain = {"rms",    "mean",         "min",         "max",
-                                              "absmax", "crest_factor", "peak_to_peak"};
-  static const std::set<std::string> loops = {"loop_energy",
-                                              "loop_force_mode1",
-                                              "loop_force_mode2",
-                                              "loop_force_mode3",
-                                              "loop_force_mode4",
-                                              "loop_hysteresis_rebound",
-                                              "loop_hysteresis_compression"};
-  return plain.count(statistic) != 0 || loops.count(statistic) != 0 || is_weighted(statistic) ||
+  const std::vector<std::string>& names = statistic_names();
+  return std::find(names.begin(), names.end(), statistic) != names.end() ||
          percentile_of(statistic).has_value();
 }
 

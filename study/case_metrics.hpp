@@ -18,8 +18,11 @@
 
 namespace hpsim::study_detail {
 
-// Whether CaseMetrics computes `statistic` ("rms", "wk_rms", "p95", "loop_energy", ...).
+// Whether CaseMetrics computes `statistic`: one of statistic_names(), or any percentile
+// "p1" to "p99".
 bool computes_statistic(const std::string& statistic);
+// The statistics by name, as errors list them ("rms", "wk_rms", "p95", "loop_energy", ...).
+const std::vector<std::string>& statistic_names();
 
 // What can be known to be wrong with `metric` before `model` runs, as "metric 'name':
 // ...": an output the model does not record, a loop statistic without the rig's

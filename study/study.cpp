@@ -116,37 +116,16 @@ std::string shown_to_read(double value) {
 using study_detail::check_column_name;
 using study_detail::check_folder_name;
 using study_detail::check_model_exists;
+using study_detail::computes_statistic;
 using study_detail::fail;
 using study_detail::format_value;
 using study_detail::located;
 using study_detail::read_overrides;
 using study_detail::scalar;
 using study_detail::shown_to_read;
+using study_detail::statistic_names;
 
 namespace {
-
-const std::set<std::string> kStatistics = {"rms",
-                                           "mean",
-                                           "min",
-                                           "max",
-                                           "peak_to_peak",
-                                           "absmax",
-                                           "crest_factor",
-                                           "p50",
-                                           "p90",
-                                           "p95",
-                                           "p99",
-                                           "wk_rms",
-                                           "wd_rms",
-                                           "wk_vdv",
-                                           "wd_vdv",
-                                           "loop_energy",
-                                           "loop_force_mode1",
-                                           "loop_force_mode2",
-                                           "loop_force_mode3",
-                                           "loop_force_mode4",
-                                           "loop_hysteresis_rebound",
-                                           "loop_hysteresis_compression"};
 
 // The scalar at `key` of map `entry`; a missing key is an error located at the entry.
 std::string required(const std::string& file, const YAML::Node& entry, const std::string& key,
@@ -163,11 +142,12 @@ MetricSpec study_detail::read_metric(const std::string& file, const YAML::Node& 
   MetricSpec metric;
   metric.output = required(file, entry, "output", "a metric's 'output'");
   metric.statistic = entry["statistic"] ? required(file, entry, "statistic", "'statistic'") : "rms";
-  if (kStatistics.count(metric.statistic) == 0) {
-    std::vector<std::string> known(kStatistics.begin(), kStatistics.end());
+  if (!computes_statistic(metric.statistic)) {
+    const std::vector<std::string>& known = statistic_names();
     fail(file, entry["statistic"],
-         fmt::format("unknown statistic '{}'{} (known: {})", metric.statistic,
-                     did_you_mean(metric.statistic, known), fmt::join(known, ", ")));
+         fmt::format("unknown statistic '{}'{} (known: {}, or any percentile p1 to p99)",
+                     metric.statistic, did_you_mean(metric.statistic, known),
+                     fmt::join(known, ", ")));
   }
   metric.name = entry["name"] ? required(file, entry, "name", "'name'")
                               : metric.output + "_" + metric.statistic;
