@@ -19,25 +19,12 @@
 #include "framework/io/output_file.hpp"
 #include "framework/netlist/set_file.hpp"
 #include "solvers/simulator.hpp"
+#include "study/mpi_job.hpp"
 #include "study/study.hpp"
-
-#ifdef HPSIM_WITH_MPI
-#include <mpi.h>
-#endif
 
 namespace hpsim {
 
 namespace {
-
-// Ranks of an MPI job: (0, 1) when not started by mpirun.
-struct Ranks {
-  int rank = 0;
-  int size = 1;
-};
-
-bool launched_by_mpi() {
-  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
-}
 
 // Cases done and failed, reported to the options' callbacks (a few times a second and after
 // each case), and the lines about single cases. One lock serializes both callbacks.
@@ -153,20 +140,7 @@ void process_case(const Study& study, const StudyCase& study_case, const std::st
 }  // namespace
 
 int run_batch(const BatchOptions& options) {
-  Ranks ranks;
-#ifdef HPSIM_WITH_MPI
-  const bool mpi = launched_by_mpi();
-  if (mpi) {
-    MPI_Init(nullptr, nullptr);
-    MPI_Comm_rank(MPI_COMM_WORLD, &ranks.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &ranks.size);
-  }
-#else
-  if (launched_by_mpi()) {
-    std::cerr << "hpsim: error: this hpsim was built without MPI; use --shard k/N instead\n";
-    return 2;
-  }
-#endif
+  const study_detail::MpiJob job("; use --shard k/N instead");
   Study study = load_study(options.study);
   throw_if_interrupted("while loading the study");
   refuse_optimization(study, options.study);
@@ -186,8 +160,8 @@ int run_batch(const BatchOptions& options) {
   // Workers load models in parallel; plugins are loaded here, once.
   load_variant_plugins(study);
   // This process's share: every size-th case (rank or shard), in study order.
-  const int share_count = options.shard_count > 0 ? options.shard_count : ranks.size;
-  const int share_index = options.shard_count > 0 ? options.shard_index - 1 : ranks.rank;
+  const int share_count = options.shard_count > 0 ? options.shard_count : job.size();
+  const int share_index = options.shard_count > 0 ? options.shard_index - 1 : job.rank();
   std::vector<const StudyCase*> mine;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (static_cast<int>(i % share_count) == share_index) mine.push_back(&all[i]);
@@ -195,9 +169,9 @@ int run_batch(const BatchOptions& options) {
   const int jobs =
       options.jobs > 0
           ? options.jobs
-          : (ranks.size > 1 ? 1
+          : (job.size() > 1 ? 1
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  Progress progress(options, mine.size(), ranks.rank);
+  Progress progress(options, mine.size(), job.rank());
   std::atomic<std::size_t> next{0};
   std::atomic<int> resumed{0};
   std::exception_ptr interruption;
@@ -252,14 +226,7 @@ int run_batch(const BatchOptions& options) {
     std::cout << fmt::format("{} complete cases kept (--resume)\n", resumed.load());
   }
 
-  long failed = static_cast<long>(progress.failed());
-#ifdef HPSIM_WITH_MPI
-  if (mpi) {
-    long total_failed = 0;
-    MPI_Allreduce(&failed, &total_failed, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-    failed = total_failed;
-  }
-#endif
+  const long failed = job.sum(static_cast<long>(progress.failed()));
   int status = failed == 0 ? 0 : 1;
   if (options.shard_count > 0) {
     if (!options.quiet || failed > 0)
@@ -267,7 +234,7 @@ int run_batch(const BatchOptions& options) {
           "shard {}/{}: {} cases in {}, {} failed; combine the shards with "
           "`hpsim merge {} DIR...`\n",
           options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
-  } else if (ranks.rank == 0) {
+  } else if (job.rank() == 0) {
     // Caught here: under MPI the other ranks wait for this one's status.
     try {
       remove_output_temporaries(directory);
@@ -285,13 +252,7 @@ int run_batch(const BatchOptions& options) {
       status = 1;
     }
   }
-#ifdef HPSIM_WITH_MPI
-  if (mpi) {
-    MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    MPI_Finalize();
-  }
-#endif
-  return status;
+  return job.status_of_rank_zero(status);
 }
 
 int run_merge(const std::string& study_path, const std::vector<std::string>& directories,

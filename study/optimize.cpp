@@ -32,12 +32,9 @@
 #include "framework/core/interruption.hpp"
 #include "framework/io/csv_table.hpp"
 #include "framework/io/output_file.hpp"
+#include "study/mpi_job.hpp"
 #include "study/study.hpp"
 #include "study/study_detail.hpp"
-
-#ifdef HPSIM_WITH_MPI
-#include <mpi.h>
-#endif
 
 namespace hpsim {
 
@@ -954,32 +951,10 @@ std::string best_yaml(const Study& study, const Results& results,
   return yaml;
 }
 
-struct Ranks {
-  int rank = 0;
-  int size = 1;
-};
-
-bool launched_by_mpi() {
-  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
-}
-
 }  // namespace
 
 int run_optimize(const OptimizeOptions& options) {
-  Ranks ranks;
-#ifdef HPSIM_WITH_MPI
-  const bool mpi = launched_by_mpi();
-  if (mpi) {
-    MPI_Init(nullptr, nullptr);
-    MPI_Comm_rank(MPI_COMM_WORLD, &ranks.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &ranks.size);
-  }
-#else
-  if (launched_by_mpi()) {
-    std::cerr << "hpsim: error: this hpsim was built without MPI\n";
-    return 2;
-  }
-#endif
+  const study_detail::MpiJob job("");
   Study study = load_study(options.study);
   throw_if_interrupted("while loading the study");
   if (study.kind != StudyKind::kOptimize) {
@@ -997,18 +972,16 @@ int run_optimize(const OptimizeOptions& options) {
   const int jobs =
       options.jobs > 0
           ? options.jobs
-          : (ranks.size > 1 ? 1
+          : (job.size() > 1 ? 1
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  Optimizer optimizer(study, options, directory, ranks.rank);
-  const Evaluation baseline = optimizer.run(jobs, ranks.size, options.resume);
+  Optimizer optimizer(study, options, directory, job.rank());
+  const Evaluation baseline = optimizer.run(jobs, job.size(), options.resume);
   optimizer.report();
   int status = 0;
-#ifdef HPSIM_WITH_MPI
-  if (mpi) MPI_Barrier(MPI_COMM_WORLD);
-#endif
-  if (ranks.rank == 0) {
+  job.barrier();
+  if (job.rank() == 0) {
     try {
-      if (ranks.size > 1) optimizer.read_others(ranks.size);
+      if (job.size() > 1) optimizer.read_others(job.size());
       const std::vector<LocalRun>& runs = optimizer.runs();
       const Results results = collect(optimizer, runs);
       const std::filesystem::path folder(directory);
@@ -1049,13 +1022,7 @@ int run_optimize(const OptimizeOptions& options) {
       status = 1;
     }
   }
-#ifdef HPSIM_WITH_MPI
-  if (mpi) {
-    MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    MPI_Finalize();
-  }
-#endif
-  return status;
+  return job.status_of_rank_zero(status);
 }
 
 }  // namespace hpsim

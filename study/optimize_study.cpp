@@ -534,19 +534,8 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
     names.push_back(study.repeats.first);
   }
 
-  const std::string model_path = study.model_path(baseline);
-  LoadOptions options;
-  options.overrides = baseline.overrides;
-  options.t_end = study.t_end;
   std::vector<ParameterLookup> lookups;
-  Model loaded;
-  try {
-    loaded = load_model_with_lookups(model_path, options, names, lookups);
-  } catch (const ModelError& error) {
-    fail(path, model,
-         fmt::format("the model does not load{}: {}",
-                     baseline.overrides.empty() ? "" : " with the study's 'set:'", error.what()));
-  }
+  const Model loaded = load_baseline(path, model, study, baseline, names, lookups);
   std::size_t next = 0;
   for (VariableEntry& entry : entries) {
     const ParameterLookup& first = lookups[next];
@@ -555,7 +544,7 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
       if (!lookups[next].found) {
         fail(path, entry.parameter_nodes[p],
              fmt::format("unknown variable '{}': {}", name,
-                         unknown_parameter_message(model_path, options, name)));
+                         unknown_parameter_message(study, baseline, name)));
       }
       const bool same = lookups[next].value && first.value
                             ? lookups[next].value->value == first.value->value &&
@@ -583,7 +572,7 @@ void read_optimization(const YAML::Node& root, const std::string& path, Study& s
   if (!study.repeats.first.empty() && !lookups.back().found) {
     fail(path, root["robust"]["repeats"],
          fmt::format("unknown parameter '{}': {}", study.repeats.first,
-                     unknown_parameter_message(model_path, options, study.repeats.first)));
+                     unknown_parameter_message(study, baseline, study.repeats.first)));
   }
 
   // The objective and the constraints are metrics of the study, after any of `metrics:`.

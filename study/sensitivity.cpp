@@ -319,12 +319,12 @@ void check_metrics(const YAML::Node& root, const std::string& path, const Study&
 
 }  // namespace
 
-std::string unknown_parameter_message(const std::string& model_path, const LoadOptions& options,
+std::string unknown_parameter_message(const Study& study, const VariantSpec& baseline,
                                       const std::string& name) {
-  LoadOptions probe = options;
+  LoadOptions probe = baseline_options(study, baseline);
   probe.overrides.emplace_back(name, "0");
   try {
-    (void)load_model(model_path, probe);
+    (void)load_model(study.model_path(baseline), probe);
   } catch (const ModelError& error) {
     if (error.where().file.rfind("--set " + name + "=", 0) == 0) return error.message();
   }
@@ -352,19 +352,8 @@ void read_sensitivity(const YAML::Node& root, const std::string& path, Study& st
     entries.push_back(read_entry(path, it->first, it->second));
     for (const auto& [name, node] : entries.back().parameters) names.push_back(name);
   }
-  const std::string model_path = study.model_path(baseline);
-  LoadOptions options;
-  options.overrides = baseline.overrides;
-  options.t_end = study.t_end;
   std::vector<ParameterLookup> lookups;
-  Model loaded;
-  try {
-    loaded = load_model_with_lookups(model_path, options, names, lookups);
-  } catch (const ModelError& error) {
-    fail(path, model,
-         fmt::format("the model does not load{}: {}",
-                     baseline.overrides.empty() ? "" : " with the study's 'set:'", error.what()));
-  }
+  const Model loaded = load_baseline(path, model, study, baseline, names, lookups);
   check_metrics(root, path, study, loaded);
   study.variants.push_back(baseline);
   std::size_t next = 0;
@@ -374,8 +363,8 @@ void read_sensitivity(const YAML::Node& root, const std::string& path, Study& st
       const ParameterLookup& lookup = lookups[next++];
       if (!lookup.found) {
         fail(path, node,
-             fmt::format("unknown parameter '{}' in {}: {}", name, model_path,
-                         unknown_parameter_message(model_path, options, name)));
+             fmt::format("unknown parameter '{}' in {}: {}", name, study.model_path(baseline),
+                         unknown_parameter_message(study, baseline, name)));
       }
       own.push_back(&lookup);
     }

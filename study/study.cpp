@@ -170,6 +170,27 @@ MetricSpec study_detail::read_metric(const std::string& file, const YAML::Node& 
   return metric;
 }
 
+LoadOptions study_detail::baseline_options(const Study& study, const VariantSpec& baseline) {
+  LoadOptions options;
+  options.overrides = baseline.overrides;
+  options.t_end = study.t_end;
+  return options;
+}
+
+Model study_detail::load_baseline(const std::string& file, const YAML::Node& model_node,
+                                  const Study& study, const VariantSpec& baseline,
+                                  const std::vector<std::string>& names,
+                                  std::vector<ParameterLookup>& lookups) {
+  try {
+    return load_model_with_lookups(study.model_path(baseline), baseline_options(study, baseline),
+                                   names, lookups);
+  } catch (const ModelError& error) {
+    fail(file, model_node,
+         fmt::format("the model does not load{}: {}",
+                     baseline.overrides.empty() ? "" : " with the study's 'set:'", error.what()));
+  }
+}
+
 std::string study_detail::slug(const std::string& text) {
   std::string out;
   for (char c : text) {

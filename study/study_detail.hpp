@@ -1,5 +1,5 @@
-// What the two kinds of study share, between study/study.cpp (comparisons, and the
-// study file's common parts) and study/sensitivity.cpp. Internal to the library (it
+// What the kinds of study share, between study/study.cpp (comparisons, and the study file's
+// common parts), study/sensitivity.cpp and study/optimize_study.cpp. Internal to the library (it
 // exposes yaml-cpp).
 #pragma once
 
@@ -30,6 +30,13 @@ void check_folder_name(const std::string& file, const YAML::Node& node, const st
 // The variant's model file exists; the error is located at `node` (its 'model:').
 void check_model_exists(const std::string& file, const YAML::Node& node, const Study& study,
                         const VariantSpec& variant);
+// How the baseline variant's model loads: its overrides and the study's t_end.
+LoadOptions baseline_options(const Study& study, const VariantSpec& baseline);
+// The baseline variant's model, loaded to look up `names` (the parameters a sensitivity or
+// optimization study changes) into `lookups`; a load error is located at `model_node`.
+Model load_baseline(const std::string& file, const YAML::Node& model_node, const Study& study,
+                    const VariantSpec& baseline, const std::vector<std::string>& names,
+                    std::vector<ParameterLookup>& lookups);
 // A metric of the study file's `metrics:` (or an optimization's objective or constraint):
 // {output, statistic, name, period, velocity, better}.
 MetricSpec read_metric(const std::string& file, const YAML::Node& entry);
@@ -70,7 +77,7 @@ const NloptAlgorithm* find_nlopt_algorithm(const std::string& name);
 
 // What load_model says of `--set name=...` for a name the model does not have (with the
 // loader's "did you mean").
-std::string unknown_parameter_message(const std::string& model_path, const LoadOptions& options,
+std::string unknown_parameter_message(const Study& study, const VariantSpec& baseline,
                                       const std::string& name);
 
 // The cases' results read back from their folders.
