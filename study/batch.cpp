@@ -21,6 +21,7 @@
 #include "solvers/simulator.hpp"
 #include "study/mpi_job.hpp"
 #include "study/study.hpp"
+#include "study/worker_threads.hpp"
 
 namespace hpsim {
 
@@ -176,9 +177,6 @@ int run_batch(const BatchOptions& options) {
   std::atomic<int> resumed{0};
   std::exception_ptr interruption;
   std::mutex interruption_mutex;
-  std::mutex workers_mutex;
-  std::condition_variable workers_done;
-  std::size_t finished_workers = 0;
   auto worker = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
       try {
@@ -194,31 +192,10 @@ int run_batch(const BatchOptions& options) {
         progress.finished(mine[i]->name, false, false, error.what(), 0.0);
       }
     }
-    const std::lock_guard lock(workers_mutex);
-    ++finished_workers;
-    workers_done.notify_all();
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(mine.size())); ++t) {
-    try {
-      threads.emplace_back(worker);
-    } catch (const std::system_error&) {
-      // The system gives no more threads: the ones started do all the cases.
-      if (threads.empty()) throw;
-      break;
-    }
-  }
   // This thread reports the progress a few times a second until the workers are done.
-  {
-    std::unique_lock lock(workers_mutex);
-    while (!workers_done.wait_for(lock, std::chrono::milliseconds(250),
-                                  [&] { return finished_workers == threads.size(); })) {
-      lock.unlock();
-      progress.report();
-      lock.lock();
-    }
-  }
-  for (std::thread& thread : threads) thread.join();
+  study_detail::run_on_threads(std::min<int>(jobs, static_cast<int>(mine.size())), worker,
+                               [&] { progress.report(); });
   progress.report();
   // Interrupted: the finished cases stay (`--resume` keeps them), no summary is written.
   if (interruption) std::rethrow_exception(interruption);

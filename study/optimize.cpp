@@ -35,6 +35,7 @@
 #include "study/mpi_job.hpp"
 #include "study/study.hpp"
 #include "study/study_detail.hpp"
+#include "study/worker_threads.hpp"
 
 namespace hpsim {
 
@@ -399,8 +400,6 @@ class Optimizer {
     std::atomic<std::size_t> next{0};
     std::exception_ptr failure;
     std::mutex mutex;
-    std::condition_variable done;
-    int finished = 0;
     auto driver = [&] {
       for (std::size_t i; (i = next++) < mine.size();) {
         try {
@@ -412,29 +411,8 @@ class Optimizer {
           next = mine.size();  // start no further run
         }
       }
-      const std::lock_guard lock(mutex);
-      ++finished;
-      done.notify_all();
     };
-    std::vector<std::thread> drivers;
-    for (int t = 0; t < threads; ++t) {
-      try {
-        drivers.emplace_back(driver);
-      } catch (const std::system_error&) {
-        if (drivers.empty()) throw;
-        break;
-      }
-    }
-    {
-      std::unique_lock lock(mutex);
-      while (!done.wait_for(lock, std::chrono::milliseconds(250),
-                            [&] { return finished == static_cast<int>(drivers.size()); })) {
-        lock.unlock();
-        report();
-        lock.lock();
-      }
-    }
-    for (std::thread& thread : drivers) thread.join();
+    study_detail::run_on_threads(threads, driver, [this] { report(); });
     if (failure) std::rethrow_exception(failure);
   }
 
