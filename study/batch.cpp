@@ -19,6 +19,7 @@
 #include "solvers/simulator.hpp"
 #include "study/mpi_job.hpp"
 #include "study/study.hpp"
+#include "study/study_detail.hpp"
 #include "study/worker_threads.hpp"
 
 namespace hpsim {
@@ -210,22 +211,15 @@ int run_batch(const BatchOptions& options) {
           "`hpsim merge {} DIR...`\n",
           options.shard_index, options.shard_count, mine.size(), directory, failed, options.study);
   } else if (job.rank() == 0) {
-    // Caught here: under MPI the other ranks wait for this one's status.
-    try {
+    status = study_detail::closing_status([&] {
       remove_output_temporaries(directory);
       const int missing = write_summary(study, {directory}, directory);
       if (!options.quiet || missing > 0) {
         std::cout << fmt::format("{}: {} cases, {} failed -> {}/summary.md, {}/summary.csv\n",
                                  study.name, all.size(), missing, directory, directory);
       }
-      status = missing == 0 ? 0 : 1;
-    } catch (const InterruptedError& error) {
-      std::cerr << "hpsim: " << error.what() << "; no summary was written\n";
-      status = 128 + interruption_signal();
-    } catch (const std::exception& error) {
-      std::cerr << "hpsim: error: " << error.what() << "\n";
-      status = 1;
-    }
+      return missing == 0 ? 0 : 1;
+    });
   }
   return job.status_of_rank_zero(status);
 }

@@ -958,7 +958,7 @@ int run_optimize(const OptimizeOptions& options) {
   int status = 0;
   job.barrier();
   if (job.rank() == 0) {
-    try {
+    status = study_detail::closing_status([&] {
       if (job.size() > 1) optimizer.read_others(job.size());
       const std::vector<LocalRun>& runs = optimizer.runs();
       const Results results = collect(optimizer, runs);
@@ -975,7 +975,7 @@ int run_optimize(const OptimizeOptions& options) {
         std::cerr << fmt::format(
             "hpsim: no feasible point in {} evaluations; see {}/summary.md and history.csv\n",
             results.history.size(), directory);
-        status = 1;
+        return 1;
       } else {
         write_file_atomically((folder / "best.yaml").string(),
                               best_yaml(study, results, optimizer.units_));
@@ -992,13 +992,8 @@ int run_optimize(const OptimizeOptions& options) {
               baseline.objective(opt), directory, directory, directory);
         }
       }
-    } catch (const InterruptedError& error) {
-      std::cerr << "hpsim: " << error.what() << "; no summary was written\n";
-      status = 128 + interruption_signal();
-    } catch (const std::exception& error) {
-      std::cerr << "hpsim: error: " << error.what() << "\n";
-      status = 1;
-    }
+      return 0;
+    });
   }
   return job.status_of_rank_zero(status);
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <set>
@@ -168,6 +169,18 @@ MetricSpec study_detail::read_metric(const std::string& file, const YAML::Node& 
     metric.lower_is_better = better == "lower";
   }
   return metric;
+}
+
+int study_detail::closing_status(const std::function<int()>& finish) {
+  try {
+    return finish();
+  } catch (const InterruptedError& error) {
+    std::cerr << "hpsim: " << error.what() << "; no summary was written\n";
+    return 128 + interruption_signal();
+  } catch (const std::exception& error) {
+    std::cerr << "hpsim: error: " << error.what() << "\n";
+    return 1;
+  }
 }
 
 LoadOptions study_detail::baseline_options(const Study& study, const VariantSpec& baseline) {

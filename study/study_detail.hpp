@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ void check_folder_name(const std::string& file, const YAML::Node& node, const st
 // The variant's model file exists; the error is located at `node` (its 'model:').
 void check_model_exists(const std::string& file, const YAML::Node& node, const Study& study,
                         const VariantSpec& variant);
+// Rank 0's last step of `batch` and `optimize`: runs `finish` (the summary and the files)
+// and returns its exit status. An interruption or an error is reported on stderr and becomes
+// the status (128 + the signal, or 1): under MPI the other ranks wait for it.
+int closing_status(const std::function<int()>& finish);
 // How the baseline variant's model loads: its overrides and the study's t_end.
 LoadOptions baseline_options(const Study& study, const VariantSpec& baseline);
 // The baseline variant's model, loaded to look up `names` (the parameters a sensitivity or

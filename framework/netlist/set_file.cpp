@@ -5,35 +5,28 @@
 
 #include "framework/core/model.hpp"
 #include "framework/core/yaml_text.hpp"
+#include "framework/netlist/loader_detail.hpp"
 
 namespace hpsim {
 
-namespace {
-
-SourceLocation located(const std::string& path, const YAML::Node& node) {
-  const YAML::Mark mark = node.Mark();
-  return mark.is_null() ? SourceLocation{path, 0, 0}
-                        : SourceLocation{path, mark.line + 1, mark.column + 1};
-}
-
-}  // namespace
+using netlist_detail::location_of;
 
 std::vector<std::pair<std::string, std::string>> read_set_file(const std::string& path) {
   const YAML::Node root = parse_yaml_file(path, "set file");
   std::vector<std::pair<std::string, std::string>> overrides;
   if (root.IsNull()) return overrides;  // an empty file sets nothing
   if (!root.IsMap()) {
-    throw ModelError(located(path, root),
+    throw ModelError(location_of(path, root),
                      "a set file must be a map of parameter: value (e.g. 'damper.precharge: "
                      "5 MPa'), as --set takes them");
   }
   reject_duplicate_keys(root, path, "set file");
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!it->first.IsScalar() || it->first.Scalar().empty()) {
-      throw ModelError(located(path, it->first), "a parameter name must be a plain word");
+      throw ModelError(location_of(path, it->first), "a parameter name must be a plain word");
     }
     if (!it->second.IsScalar()) {
-      throw ModelError(located(path, it->second),
+      throw ModelError(location_of(path, it->second),
                        fmt::format("the value of '{}' must be a single value, as --set takes it",
                                    it->first.Scalar()));
     }
